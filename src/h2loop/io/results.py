@@ -1,0 +1,57 @@
+"""Trajectories and summaries to Parquet, CSV and JSON, each written atomically."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .atomic import atomic_path, write_text
+
+__all__ = ["write_parquet", "write_csv", "write_json", "read_parquet"]
+
+
+def write_parquet(traj, path) -> Path:
+    """Write a single-run trajectory as one Parquet table (one column per signal)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.table({k: np.asarray(v) for k, v in traj.columns.items()})
+    meta = {k: str(v) for k, v in traj.meta.items()}
+    table = table.replace_schema_metadata({b"h2loop": json.dumps(meta).encode()})
+    with atomic_path(path) as tmp:
+        pq.write_table(table, tmp)
+    return Path(path)
+
+
+def read_parquet(path):
+    """Read a trajectory Parquet file back as a pandas DataFrame."""
+    import pandas as pd
+
+    return pd.read_parquet(path)
+
+
+def write_csv(traj, path) -> Path:
+    """Write a single-run trajectory as CSV with full float64 precision."""
+    with atomic_path(path) as tmp:
+        traj.to_pandas().to_csv(tmp, index=False, float_format="%.17g")
+    return Path(path)
+
+
+def _clean(v):
+    if isinstance(v, dict):
+        return {str(k): _clean(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_clean(x) for x in v]
+    if isinstance(v, np.generic | np.ndarray):
+        return _clean(v.tolist())
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+def write_json(obj, path) -> Path:
+    """Write ``obj`` as indented JSON (numpy values converted, non-finite numbers as null)."""
+    return write_text(path, json.dumps(_clean(obj), indent=2) + "\n")

@@ -1,0 +1,42 @@
+"""The registry of parameter sets: every ``*.toml`` file in this folder is one set, named by its file.
+
+``names()`` lists them, ``load(name)`` reads and validates one (see :mod:`h2loop.core.parameters` for the
+format). A test loads every entry.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+from ..core.errors import UnknownNameError
+from ..core.parameters import ParameterSet
+
+_HERE = Path(__file__).parent
+
+
+def names() -> list[str]:
+    """Names of all registered parameter sets."""
+    return sorted(p.stem for p in _HERE.glob("*.toml"))
+
+
+@cache
+def load(name: str) -> ParameterSet:
+    """Read parameter set ``name`` (e.g. ``"hung2020"``)."""
+    path = _HERE / f"{name}.toml"
+    if not path.is_file():
+        raise UnknownNameError("parameter set", name, names())
+    ps = ParameterSet.from_toml(path)
+    if ps.name != name:
+        from ..core.errors import ScenarioError
+
+        raise ScenarioError(f"{path.name}: [set] name is {ps.name!r}, expected {name!r} (the file's name)")
+    return ps
+
+
+def path(name: str) -> Path:
+    """The file of a data asset shipped with the parameter sets (e.g. ``"maghfiroh2020_kp.fis"``)."""
+    p = _HERE / name
+    if not p.is_file():
+        raise UnknownNameError("parameter file", name, [q.name for q in _HERE.iterdir() if q.is_file()])
+    return p

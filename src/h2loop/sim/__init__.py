@@ -1,0 +1,9 @@
+"""The simulation engine: the hybrid controller/plant loop, its solvers and batches.
+
+Imports :mod:`h2loop.core` only, never a concrete model.
+"""
+
+from .simulate import batch as batch
+from .simulate import simulate as simulate
+from .simulate import stack as stack
+from .simulate import status_message as status_message

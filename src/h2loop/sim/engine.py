@@ -1,0 +1,121 @@
+"""The hybrid loop: discrete controllers with zero-order hold over a continuous plant.
+
+At every base tick ``t_n = n·T``:
+
+1. the scenario's signals are sampled, ``r_n``;
+2. the plant is measured with the inputs still held from the previous tick, ``y_n = (x_n, g(t_n, x_n, u_{n-1}))``;
+3. each controller whose sample time divides ``n`` steps, in the given order (later ones see the outputs of
+   earlier ones among ``r``); the others hold their outputs;
+4. the plant inputs ``u_n`` are assembled by name (controller outputs, else signals) and held on
+   ``[t_n, t_{n+1})``; the sample ``(t_n, x_n, u_n, g(t_n, x_n, u_n), ...)`` is logged (``t_n⁺``);
+5. the plant is integrated to ``t_{n+1}``.
+
+Ticks run under ``lax.scan``; the last tick ``n = N`` updates and logs without integrating.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from .adaptive import adaptive_advance
+from .plan import Plan
+from .rk4 import rk4_advance
+
+__all__ = ["run"]
+
+STATUS_MESSAGES = {
+    0: "ok",
+    1: "the solver failed (step limit or no convergence): try a smaller step, looser tolerances or a larger "
+       "simulation.max_steps",
+    2: "the state became NaN or infinite: check the parameters and initial state",
+}
+
+
+def _advance(plant, plan: Plan):
+    if plan.method == "rk4":
+        return rk4_advance(plant, plan.steps_per_tick, unroll=min(plan.steps_per_tick, 10))
+    return adaptive_advance(plant, plan.method, plan.rtol, plan.atol, plan.max_steps)
+
+
+def run(plant, controllers, signals, pp, cps, plan: Plan):
+    """Run one simulation; return ``(rows, status, fail_tick)`` with ``rows`` of shape (n_logs + 1, n_cols)."""
+    advance = _advance(plant, plan)
+    tick = plan.tick
+    state_names = [v.name for v in plant.states]
+    output_names = [v.name for v in plant.outputs]
+    input_names = plan.input_names
+
+    def sample_signals(t):
+        return {name: signals[name](t) for name in plan.signal_names}
+
+    def measure(t, x, u):
+        y = dict(zip(state_names, x, strict=True))
+        out = plant.g(t, x, u, pp)
+        y.update(zip(output_names, out, strict=True))
+        return y, out
+
+    def update(n, x, u_prev, held, cstates):
+        t = n * tick
+        r = sample_signals(t)
+        y, _ = measure(t, x, u_prev)
+        bus = dict(r)
+        new_held, new_states = [], []
+        for i, c in enumerate(controllers):
+            u_i, s_i = c.step(t, y, bus, cstates[i], cps[i])
+            u_i = {v.name: jnp.asarray(u_i[v.name], dtype=float) for v in c.outputs}
+            if plan.multiples[i] > 1:
+                active = (n % plan.multiples[i]) == 0
+                u_i = jax.tree_util.tree_map(lambda a, b: jnp.where(active, a, b), u_i, held[i])
+                s_i = jax.tree_util.tree_map(lambda a, b: jnp.where(active, a, b), s_i, cstates[i])
+            bus.update(u_i)
+            new_held.append(u_i)
+            new_states.append(s_i)
+        u = jnp.stack([bus[name] for name in input_names]) if input_names else jnp.zeros((0,))
+        _, out = measure(t, x, u)
+        extra = [bus[key] for key in plan.extra_keys]
+        row = jnp.concatenate([jnp.reshape(t, (1,)), x, u, out, jnp.asarray(extra, dtype=float).reshape(-1)])
+        return u, new_held, new_states, row
+
+    def tick_fn(carry, n):
+        x, u_prev, held, cstates, status, fail = carry
+        u, held, cstates, row = update(n, x, u_prev, held, cstates)
+        x1, st = advance(n * tick, tick, x, u, pp)
+        st = jnp.maximum(st, jnp.where(jnp.all(jnp.isfinite(x1)), 0, 2).astype(jnp.int32))
+        fail = jnp.where((fail < 0) & (st > 0), n, fail).astype(jnp.int32)
+        return (x1, u, held, cstates, jnp.maximum(status, st), fail), row
+
+    x0 = plant.initial_state(pp)
+    x0 = jnp.asarray(x0, dtype=float)
+    for idx, value in plan.initial:
+        x0 = x0.at[idx].set(value)
+    held0 = [c.initial_output(cp) for c, cp in zip(controllers, cps, strict=True)]
+    held0 = [{v.name: jnp.asarray(h[v.name], dtype=float) for v in c.outputs}
+             for c, h in zip(controllers, held0, strict=True)]
+    cstates0 = [c.init(cp) for c, cp in zip(controllers, cps, strict=True)]
+    bus0 = sample_signals(jnp.zeros(()))
+    for h in held0:
+        bus0.update(h)
+    u0 = jnp.stack([jnp.asarray(bus0[name], dtype=float) for name in input_names]) if input_names \
+        else jnp.zeros((0,))
+    carry = (x0, u0, held0, cstates0, jnp.zeros((), jnp.int32), jnp.asarray(-1, jnp.int32))
+
+    L = plan.log_every
+    n_blocks = plan.n_ticks // L
+    if L == 1:
+        carry, rows = jax.lax.scan(tick_fn, carry, jnp.arange(plan.n_ticks))
+    else:
+        def block(carry, b):
+            def inner(c, j):
+                c2, row = tick_fn(c[0], b * L + j)
+                return (c2, jnp.where(j == 0, row, c[1])), None
+
+            (carry, row), _ = jax.lax.scan(inner, (carry, jnp.zeros(len(plan.columns))), jnp.arange(L))
+            return carry, row
+
+        carry, rows = jax.lax.scan(block, carry, jnp.arange(n_blocks))
+    x, u_prev, held, cstates, status, fail = carry
+    *_, last = update(jnp.asarray(plan.n_ticks), x, u_prev, held, cstates)
+    rows = jnp.concatenate([rows, last[None, :]], axis=0)
+    status = jnp.maximum(status, jnp.where(jnp.all(jnp.isfinite(rows)), 0, 2).astype(jnp.int32))
+    return rows, status, fail

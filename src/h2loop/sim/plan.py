@@ -1,0 +1,101 @@
+"""The static plan of a run: base tick, tick counts, logging, signal routing and column labels.
+
+Everything here is decided in Python before tracing, validated with errors that name the scenario key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from ..core.errors import H2loopError, ParameterError
+from ..core.scenario import Scenario, ratio
+
+__all__ = ["Plan", "make_plan"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    """Hashable description of the loop structure (a static argument of the jit-compiled engine)."""
+
+    tick: float
+    n_ticks: int
+    log_every: int
+    multiples: tuple[int, ...]
+    signal_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+    method: str
+    steps_per_tick: int
+    rtol: float
+    atol: float
+    max_steps: int
+    columns: tuple[str, ...]
+    extra_keys: tuple[str, ...]
+    initial: tuple[tuple[int, float], ...]
+
+
+def make_plan(plant, controllers, scenario: Scenario) -> Plan:
+    """Check that the plant, controllers and scenario fit together and fix the loop structure."""
+    times = [float(c.sample_time) for c in controllers]
+    for c, ts in zip(controllers, times, strict=True):
+        if not (ts > 0 and math.isfinite(ts)):
+            raise ParameterError(f"{type(c).__name__}.sample_time", ts, "(0, inf) s")
+    tick = scenario.base_tick(times)
+    multiples = tuple(ratio(ts, tick, f"{type(c).__name__}.sample_time", ts, f"the base tick {tick:g} s")
+                      for c, ts in zip(controllers, times, strict=True))
+    n_ticks = ratio(scenario.duration, tick, "simulation.duration", scenario.duration,
+                    f"the base tick {tick:g} s")
+    log_every = 1
+    if scenario.log_interval is not None:
+        log_every = ratio(scenario.log_interval, tick, "simulation.log_interval", scenario.log_interval,
+                          f"the base tick {tick:g} s")
+        if n_ticks % log_every:
+            raise ParameterError("simulation.duration", scenario.duration,
+                                 f"a whole multiple of the log interval {scenario.log_interval:g} s")
+
+    written = {v.name for c in controllers for v in c.outputs}
+    signal_names = tuple(scenario.signals)
+    input_names = tuple(v.name for v in plant.inputs)
+    for name in input_names:
+        if name not in written and name not in scenario.signals:
+            raise H2loopError(
+                f"plant input {name!r} of {type(plant).__name__} is written by no controller and given by no "
+                f"signal: add a signal named {name!r} to the scenario (signals.{name})")
+    known_states = {v.name: i for i, v in enumerate(plant.states)} | {
+        v.label: i for i, v in enumerate(plant.states)}
+    initial = []
+    for name, value in scenario.initial_state.items():
+        if name not in known_states:
+            from ..core.errors import UnknownNameError
+
+            raise UnknownNameError(f"state of {type(plant).__name__} (initial.{name})", name,
+                                   [v.name for v in plant.states])
+        if not math.isfinite(float(value)):
+            raise ParameterError(f"initial.{name}", value, "a finite number")
+        initial.append((known_states[name], float(value)))
+
+    opts = scenario.solver
+    steps_per_tick = max(1, math.ceil(tick / opts.step * (1 - 1e-12)))
+    cols = ["time [s]"] + [v.label for v in plant.states] + [v.label for v in plant.inputs]
+    cols += [v.label for v in plant.outputs]
+    seen = set(cols)
+    extra_keys = []
+    for c in controllers:
+        for v in c.outputs:
+            if v.name not in input_names and v.label not in seen:
+                cols.append(v.label)
+                extra_keys.append(v.name)
+                seen.add(v.label)
+    for name in signal_names:
+        if name not in input_names and name not in written:
+            label = name if "[" in name else f"{name} [-]"
+            if label not in seen:
+                cols.append(label)
+                extra_keys.append(name)
+                seen.add(label)
+    if len(set(cols)) != len(cols):
+        dup = sorted({c for c in cols if cols.count(c) > 1})
+        raise H2loopError(f"{type(plant).__name__}: duplicate signal labels {dup}")
+    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, opts.method, steps_per_tick,
+                opts.rtol, opts.atol, opts.max_steps, tuple(cols), tuple(extra_keys),
+                tuple(initial))

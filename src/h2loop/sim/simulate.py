@@ -1,0 +1,150 @@
+"""``simulate`` and ``batch``: the one thin call that composes plant, controllers and scenario."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ..core.controller import AbstractController
+from ..core.errors import H2loopError, SimulationError
+from ..core.plant import AbstractPlant
+from ..core.scenario import Scenario
+from ..core.trajectory import Trajectory
+from .engine import STATUS_MESSAGES, run
+from .plan import make_plan
+
+__all__ = ["simulate", "batch", "stack", "status_message"]
+
+
+def _controllers(controller) -> tuple:
+    if controller is None:
+        return ()
+    if isinstance(controller, AbstractController):
+        return (controller,)
+    if isinstance(controller, Sequence) and all(isinstance(c, AbstractController) for c in controller):
+        return tuple(controller)
+    raise H2loopError(f"controller must be an AbstractController or a sequence of them, not {controller!r}")
+
+
+def _as_arrays(tree):
+    return jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=float) if not isinstance(a, bool)
+                                  else jnp.asarray(a), tree)
+
+
+@eqx.filter_jit
+def _run_single(plant, controllers, signals, pp, cps, plan):
+    return run(plant, controllers, signals, pp, cps, plan)
+
+
+@eqx.filter_jit
+def _run_batch(plant, controllers, signals, pp, cps, plan, axes):
+    return jax.vmap(lambda a, b: run(plant, controllers, signals, a, b, plan), in_axes=axes)(pp, cps)
+
+
+def _prepare(plant, controller, scenario, plant_params, controller_params):
+    if not isinstance(plant, AbstractPlant):
+        raise H2loopError(f"plant must be an AbstractPlant, not {type(plant).__name__}")
+    if not isinstance(scenario, Scenario):
+        raise H2loopError(f"scenario must be a Scenario, not {type(scenario).__name__}")
+    ctrls = _controllers(controller)
+    plan = make_plan(plant, ctrls, scenario)
+    pp = _as_arrays(plant.params if plant_params is None else plant_params)
+    if controller_params is None:
+        cps = tuple(_as_arrays(c.params) for c in ctrls)
+    else:
+        cps = tuple(controller_params) if len(ctrls) != 1 or isinstance(controller_params, tuple) and \
+            len(controller_params) == 1 else (controller_params,)
+        cps = tuple(_as_arrays(c) for c in cps)
+        if len(cps) != len(ctrls):
+            raise H2loopError(f"controller_params has {len(cps)} entries for {len(ctrls)} controllers")
+    return ctrls, plan, pp, cps
+
+
+def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_params=None,
+             controller_params=None) -> Trajectory:
+    """Simulate ``plant`` under ``controller`` (one, several, or ``None``) through ``scenario``.
+
+    Parameters
+    ----------
+    plant : AbstractPlant
+    controller : AbstractController, sequence of them, or None
+        Several controllers may have different sample times (whole multiples of the fastest); they step in
+        the given order, later ones seeing the outputs of earlier ones.
+    scenario : Scenario
+    plant_params, controller_params : pytree, optional
+        Numbers to use instead of ``plant.params`` / each controller's ``params`` (same structure).
+
+    Returns
+    -------
+    Trajectory
+        Every state, input, output, controller output and signal by label at the logging times.
+
+    Raises
+    ------
+    SimulationError
+        When the solver fails or the state becomes non-finite; the message says when and what to try.
+    """
+    if scenario is None:
+        raise H2loopError("simulate() needs a scenario")
+    ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
+    t0 = time.perf_counter()
+    rows, status, fail = _run_single(plant, ctrls, dict(scenario.signals), pp, cps, plan)
+    rows = np.asarray(rows)
+    status, fail = int(status), int(fail)
+    wall = time.perf_counter() - t0
+    if status:
+        when = f" at t = {fail * plan.tick:g} s" if fail >= 0 else ""
+        raise SimulationError(f"simulation of {type(plant).__name__} failed{when}: {STATUS_MESSAGES[status]}")
+    cols = {name: rows[:, i] for i, name in enumerate(plan.columns)}
+    return Trajectory(cols, np.asarray(status), _meta(plan, wall))
+
+
+def batch(plant, controller=None, scenario: Scenario | None = None, *, plant_params=None,
+          controller_params=None) -> Trajectory:
+    """Run the same simulation for N parameter sets at once (``jax.vmap``), identical to N single runs.
+
+    ``plant_params`` and/or ``controller_params`` carry a leading axis of length N on every leaf (see
+    :func:`stack`); the one not given is shared by all designs. Failed designs are not raised: their status
+    (``Trajectory.status``, 0 = ok) says what went wrong (:func:`status_message`).
+    """
+    if scenario is None:
+        raise H2loopError("batch() needs a scenario")
+    if plant_params is None and controller_params is None:
+        raise H2loopError("batch() needs batched plant_params and/or controller_params")
+    ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
+    axes = (0 if plant_params is not None else None, 0 if controller_params is not None else None)
+    sizes = {np.shape(leaf)[0] for tree, ax in zip((pp, cps), axes, strict=True) if ax is not None
+             for leaf in jax.tree_util.tree_leaves(tree)}
+    if len(sizes) != 1:
+        raise H2loopError(f"batched parameters need one common leading axis; found lengths {sorted(sizes)}")
+    t0 = time.perf_counter()
+    rows, status, fail = _run_batch(plant, ctrls, dict(scenario.signals), pp, cps, plan, axes)
+    rows = np.asarray(rows)
+    wall = time.perf_counter() - t0
+    cols = {name: rows[:, :, i] for i, name in enumerate(plan.columns)}
+    meta = _meta(plan, wall) | {"fail_time [s]": np.where(np.asarray(fail) >= 0, np.asarray(fail) * plan.tick,
+                                                          np.nan)}
+    return Trajectory(cols, np.asarray(status), meta)
+
+
+def stack(trees):
+    """Stack a list of parameter pytrees (same structure) into one batched pytree with a leading axis."""
+    trees = list(trees)
+    if not trees:
+        raise H2loopError("stack() needs at least one parameter set")
+    return jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x, dtype=float) for x in xs]), *trees)
+
+
+def status_message(code: int) -> str:
+    """What a status code of :func:`batch` means."""
+    return STATUS_MESSAGES.get(int(code), f"unknown status {code}")
+
+
+def _meta(plan, wall):
+    return {"tick [s]": plan.tick, "solver": plan.method, "steps per tick": plan.steps_per_tick,
+            "ticks": plan.n_ticks, "wall time [s]": wall}

@@ -1,0 +1,25 @@
+"""Each seed paper as code: its scenarios, the comparison with the published numbers, its report.
+
+A study module defines ``reproduce(out_dir, quick=False, progress=None) -> dict`` writing
+``out_dir/<study>/comparison.csv``, ``report.md`` and the figures, and returning a summary (the rows, the
+figure paths, the wall time). ``quick=True`` runs the reduced version used by the tests.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from ..core.errors import UnknownNameError
+
+STUDIES = {
+    "hung2020": "h2loop.studies.hung2020",
+    "maghfiroh2020": "h2loop.studies.maghfiroh2020",
+    "garcia2012": "h2loop.studies.garcia2012",
+}
+
+
+def get_study(name: str):
+    """The module of study ``name``."""
+    if name not in STUDIES:
+        raise UnknownNameError("study", name, list(STUDIES) + ["all"])
+    return importlib.import_module(STUDIES[name])

@@ -1,0 +1,31 @@
+"""Runnable systems built from parameter sets: the glue between models, controllers and scenario files.
+
+Each entry of :data:`SYSTEMS` is a module defining ``build(params) -> System``; modules are imported only when
+a system is used, so ``h2loop --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from ..core.errors import UnknownNameError
+from .base import System as System
+
+SYSTEMS = {
+    "first_order_pi": "h2loop.systems.first_order_pi",
+    "bicycle": "h2loop.systems.bicycle",
+    "conveyor": "h2loop.systems.conveyor",
+    "reformer": "h2loop.systems.reformer",
+}
+
+
+def get_system(name: str):
+    """The module of system ``name`` (with its ``build`` function)."""
+    if name not in SYSTEMS:
+        raise UnknownNameError("system", name, SYSTEMS)
+    return importlib.import_module(SYSTEMS[name])
+
+
+def build(params) -> System:
+    """Build the system a parameter set names, from that set's values."""
+    return get_system(params.system).build(params)

@@ -1,0 +1,48 @@
+"""A runnable system: a plant, its controllers and default schedules, built from a parameter set.
+
+A system module (one per study system, registered in :data:`h2loop.systems.SYSTEMS`) defines
+``build(params: ParameterSet) -> System``. Scenario files name a parameter set; the set names its system. The
+scenario's ``plant.*`` and ``controller.*`` keys override parameters, its ``signals.*`` replace the system's
+default signals by name, and its ``simulation.*`` keys choose duration, solver and logging.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+
+from ..core.controller import AbstractController
+from ..core.plant import AbstractPlant
+from ..core.signal import AbstractSignal
+from ..core.trajectory import Trajectory
+
+__all__ = ["System"]
+
+
+@dataclasses.dataclass(frozen=True)
+class System:
+    """What :func:`h2loop.io.run_scenario` needs to simulate a study system.
+
+    Parameters
+    ----------
+    plant : AbstractPlant
+    controllers : tuple of AbstractController
+    signals : mapping of str to AbstractSignal
+        Default schedules (a scenario file replaces them by name).
+    initial_state : mapping of str to float
+        Default initial states by name (a scenario's ``initial.*`` overrides them).
+    overview : tuple of str
+        Column labels plotted in ``overview.png`` (default: the first states and inputs).
+    summarize : callable, optional
+        ``summarize(trajectory) -> dict`` of scalar metrics written to ``summary.json``.
+    postprocess : callable, optional
+        ``postprocess(trajectory) -> trajectory`` adding derived columns (e.g. edge units).
+    """
+
+    plant: AbstractPlant
+    controllers: tuple[AbstractController, ...] = ()
+    signals: Mapping[str, AbstractSignal] = dataclasses.field(default_factory=dict)
+    initial_state: Mapping[str, float] = dataclasses.field(default_factory=dict)
+    overview: tuple[str, ...] = ()
+    summarize: Callable[[Trajectory], dict] | None = None
+    postprocess: Callable[[Trajectory], Trajectory] | None = None
