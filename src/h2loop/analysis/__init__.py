@@ -3,6 +3,15 @@
 Imports :mod:`h2loop.core` only, never a concrete model.
 """
 
+from .interaction import condition_number as condition_number
+from .interaction import finite_difference_gains as finite_difference_gains
+from .interaction import mri as mri
+from .interaction import niederlinski as niederlinski
+from .interaction import rank_pairings as rank_pairings
+from .interaction import rga as rga
+from .interaction import rga_number as rga_number
+from .interaction import scale as scale
+from .interaction import singular_values as singular_values
 from .metrics import change_info as change_info
 from .metrics import energy as energy
 from .metrics import iae as iae
