@@ -3,6 +3,8 @@
 Importing h2loop enables float64 in JAX (``jax_enable_x64``): every model runs in double precision.
 """
 
+__version__ = "0.1.0"
+
 import jax as _jax
 
 _jax.config.update("jax_enable_x64", True)
@@ -20,5 +22,3 @@ from .core import (  # noqa: E402
 )
 from .sim import batch as batch  # noqa: E402
 from .sim import simulate as simulate  # noqa: E402
-
-__version__ = "0.1.0"

@@ -26,7 +26,7 @@ from __future__ import annotations
 import equinox as eqx
 import jax.numpy as jnp
 
-from ..core.controller import AbstractController
+from ..core.controller import AbstractController, read
 from ..core.errors import ParameterError
 from ..core.variable import Variable
 
@@ -68,7 +68,7 @@ class PID(AbstractController):
     Parameters
     ----------
     measurement : str
-        Name of the measured plant state or output.
+        Name of the measured plant state or output (or of an upstream controller's output, e.g. a filter).
     reference : str
         Name of the set-point signal (a scenario signal or an upstream controller's output).
     output : str or Variable
@@ -124,6 +124,6 @@ class PID(AbstractController):
         return {self.outputs[0].name: jnp.clip(p["u0"], p["u_min"], p["u_max"])}
 
     def step(self, t, y, r, state, p):
-        e = r[self.reference] - y[self.measurement]
+        e = read(y, r, self.reference) - read(y, r, self.measurement)
         u, _, state = pid_law(e, state, p, self.sample_time, self.form, self.antiwindup)
         return {self.outputs[0].name: u}, state

@@ -4,6 +4,7 @@ No physics lives here and nothing else of h2loop is imported.
 """
 
 from .controller import AbstractController as AbstractController
+from .controller import read as read
 from .errors import H2loopError as H2loopError
 from .errors import ParameterError as ParameterError
 from .errors import ScenarioError as ScenarioError

@@ -16,7 +16,7 @@ import jax.numpy as jnp
 
 from .variable import Variable
 
-__all__ = ["AbstractController"]
+__all__ = ["AbstractController", "read"]
 
 
 class AbstractController(eqx.Module):
@@ -41,3 +41,18 @@ class AbstractController(eqx.Module):
     def initial_output(self, p) -> dict:
         """The outputs held before the first tick (what the plant sees at t = 0⁻). Default: zeros."""
         return {v.name: jnp.zeros(()) for v in self.outputs}
+
+
+def read(y: dict, r: dict, name: str):
+    """The signal ``name`` from the measurements ``y``, else from the bus ``r`` (signals, upstream outputs).
+
+    Lets a loop measure a filtered or estimated value produced by an upstream controller.
+    """
+    if name in y:
+        return y[name]
+    if name in r:
+        return r[name]
+    from .errors import UnknownNameError
+
+    raise UnknownNameError("signal (neither a plant state/output nor a signal or controller output)", name,
+                           list(y) + list(r))

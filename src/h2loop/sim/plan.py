@@ -50,8 +50,8 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
         log_every = ratio(scenario.log_interval, tick, "simulation.log_interval", scenario.log_interval,
                           f"the base tick {tick:g} s")
         if n_ticks % log_every:
-            raise ParameterError("simulation.duration", scenario.duration,
-                                 f"a whole multiple of the log interval {scenario.log_interval:g} s")
+            raise ParameterError("simulation.log_interval", scenario.log_interval,
+                                 f"a divisor of the duration {scenario.duration:g} s")
 
     written = {v.name for c in controllers for v in c.outputs}
     signal_names = tuple(scenario.signals)

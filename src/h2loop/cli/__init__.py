@@ -1,0 +1,1 @@
+"""The ``h2loop`` command-line tool."""

@@ -1,0 +1,27 @@
+"""JAX's persistent compilation cache for the command-line tool.
+
+A second ``h2loop run`` of the same system loads its compiled loop from disk instead of compiling again. The
+folder is ``$H2LOOP_CACHE_DIR`` or ``~/.cache/h2loop/jax``; ``H2LOOP_CACHE_DIR=off`` disables it.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+
+def enable_compilation_cache() -> str | None:
+    """Point JAX's persistent compilation cache at h2loop's cache folder; return the folder (or None)."""
+    import jax
+
+    folder = os.environ.get("H2LOOP_CACHE_DIR", str(Path.home() / ".cache" / "h2loop" / "jax"))
+    if folder.lower() == "off":
+        return None
+    try:
+        Path(folder).mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    jax.config.update("jax_compilation_cache_dir", folder)
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
+    jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
+    return folder

@@ -1,0 +1,73 @@
+"""``run_scenario``: a validated scenario file → simulation → the result files of ``h2loop run``.
+
+Writes ``trajectory.parquet``, ``trajectory.csv``, ``summary.json`` and ``overview.png`` into the output
+folder, each atomically; nothing is written when validation or the simulation fails.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+
+from .. import __version__
+from ..core.scenario import Scenario
+from ..sim import simulate
+from .results import write_csv, write_json, write_parquet
+from .scenario_file import ScenarioSpec
+
+__all__ = ["run_spec", "write_run"]
+
+
+def run_spec(spec: ScenarioSpec):
+    """Simulate a validated scenario; return ``(system, trajectory, summary)``."""
+    system = spec.system()
+    signals = dict(system.signals) | dict(spec.signals)
+    initial = dict(system.initial_state) | dict(spec.scenario.initial_state)
+    scenario = dataclasses.replace(spec.scenario, signals=signals, initial_state=initial)
+    _check_signals(system, scenario)
+    t0 = time.perf_counter()
+    traj = simulate(system.plant, system.controllers, scenario)
+    wall = time.perf_counter() - t0
+    if system.postprocess is not None:
+        traj = system.postprocess(traj)
+    summary = {
+        "h2loop": __version__,
+        "parameter set": spec.params.name,
+        "system": spec.params.system,
+        "description": spec.description,
+        "solver": scenario.solver.method,
+        "duration [s]": scenario.duration,
+        "wall time [s]": wall,
+        "final": traj.final(),
+        "metrics": system.summarize(traj) if system.summarize is not None else {},
+        "overrides": {k: p.value for k, p in spec.params.parameters.items() if p.tag == "user"},
+    }
+    return system, traj, summary
+
+
+def _check_signals(system, scenario: Scenario):
+    from ..core.errors import UnknownNameError
+
+    inputs = {v.name for v in system.plant.inputs}
+    known = set(system.signals) | inputs
+    for name in scenario.signals:
+        if name not in known:
+            raise UnknownNameError(f"signal of system {type(system.plant).__name__} (signals.{name})", name,
+                                   known)
+
+
+def write_run(out_dir, system, traj, summary) -> dict:
+    """Write the four result files; return their paths by kind."""
+    from ..plot.overview import overview_figure
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {
+        "trajectory.parquet": write_parquet(traj, out / "trajectory.parquet"),
+        "trajectory.csv": write_csv(traj, out / "trajectory.csv"),
+        "summary.json": write_json(summary, out / "summary.json"),
+    }
+    paths["overview.png"] = overview_figure(traj, system.overview, out / "overview.png",
+                                            title=f"{summary['parameter set']}: {summary['description']}")
+    return paths

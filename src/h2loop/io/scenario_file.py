@@ -1,0 +1,244 @@
+"""Scenario files (TOML) validated into a runnable :class:`ScenarioSpec` before anything runs.
+
+Format::
+
+    params = "hung2020"            # parameter set (required); it names the system
+    description = "one line"
+    [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
+    cells = 40
+    [signals.grade]                # replaces the system's default signal of that name
+    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear
+    times = [0.0, 40.0, 80.0]
+    values = [0.0, 0.017, 0.026]
+    [initial]                      # initial states by name
+    speed = 0.0
+    [simulation]
+    duration = 120.0
+    solver = "rk4"                 # rk4 | tsit5 | dopri5 | kvaerno5
+    step = 0.001
+    log_interval = 0.01
+
+``--set KEY=VALUE`` overrides any key with the same validation (``plant.stack.cells=30``,
+``simulation.duration=60``, ``signals.grade.values=[0,0.01,0.02]``). A mistyped key gets a close-match
+suggestion; an out-of-range value names the key, the value and the valid range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import tomllib
+from pathlib import Path
+from typing import Literal
+
+import pydantic
+
+from .. import params as param_registry
+from ..core.errors import ParameterError, ScenarioError, UnknownNameError
+from ..core.parameters import ParameterSet
+from ..core.scenario import SOLVERS, Scenario, SolverOptions
+from ..core.signal import Constant, PiecewiseLinear, Ramp, Step, Steps
+
+__all__ = ["ScenarioSpec", "load_scenario", "parse_overrides", "apply_overrides"]
+
+_TOP = ("params", "description", "plant", "controller", "signals", "initial", "simulation")
+
+
+class _Strict(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="forbid", strict=True)
+
+
+class SimulationSection(_Strict):
+    """``[simulation]``: duration, solver, tolerances and logging."""
+
+    duration: float = pydantic.Field(gt=0, le=1e9)
+    solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
+    step: float = pydantic.Field(1e-3, gt=0, le=1e4)
+    rtol: float = pydantic.Field(1e-8, gt=0, le=1)
+    atol: float = pydantic.Field(1e-10, gt=0, le=1)
+    max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
+    log_interval: float | None = pydantic.Field(None, gt=0)
+
+
+class SignalSection(_Strict):
+    """``[signals.NAME]``: one schedule."""
+
+    kind: Literal["constant", "step", "steps", "ramp", "piecewise_linear"]
+    value: float | None = None
+    time: float | None = None
+    before: float | None = None
+    after: float | None = None
+    times: list[float] | None = None
+    values: list[float] | None = None
+    start: float | None = None
+    slope: float | None = None
+    initial: float = 0.0
+    stop: float | None = None
+
+
+_NEEDS = {"constant": ("value",), "step": ("time", "before", "after"), "steps": ("times", "values"),
+          "ramp": ("start", "slope"), "piecewise_linear": ("times", "values")}
+
+
+def _signal(name, s: SignalSection):
+    for field in _NEEDS[s.kind]:
+        if getattr(s, field) is None:
+            raise ScenarioError(f"signals.{name}: kind {s.kind!r} needs '{field}'")
+    allowed = set(_NEEDS[s.kind]) | {"kind"} | ({"initial", "stop"} if s.kind == "ramp" else set())
+    extra = [f for f in s.model_fields_set if f not in allowed]
+    if extra:
+        raise ScenarioError(f"signals.{name}: kind {s.kind!r} does not take {sorted(extra)}; it takes "
+                            + ", ".join(sorted(allowed - {'kind'})))
+    try:
+        if s.kind == "constant":
+            return Constant(s.value)
+        if s.kind == "step":
+            return Step(s.time, s.before, s.after)
+        if s.kind == "ramp":
+            return Ramp(s.start, s.slope, s.initial, s.stop)
+        cls = Steps if s.kind == "steps" else PiecewiseLinear
+        return cls(s.times, s.values)
+    except ParameterError as e:
+        raise ParameterError(f"signals.{name}.{e.name}", e.value, e.valid) from None
+
+
+@dataclasses.dataclass(frozen=True)
+class ScenarioSpec:
+    """A validated scenario file: the parameter set with overrides, the scenario and the file's text."""
+
+    params: ParameterSet
+    scenario: Scenario
+    signals: dict
+    description: str
+    source: str
+
+    def system(self):
+        """Build the system the parameter set names, with the file's signals replacing its defaults."""
+        from ..systems import build
+
+        return build(self.params)
+
+
+def parse_overrides(items) -> dict:
+    """``["a.b=1", "c=true"]`` → ``{"a.b": 1, "c": True}``; values are TOML literals, else strings."""
+    out = {}
+    for item in items or ():
+        if "=" not in item:
+            raise ScenarioError(f"--set {item!r}: expected KEY=VALUE, e.g. plant.stack.cells=30")
+        key, raw = item.split("=", 1)
+        key = key.strip()
+        if not key:
+            raise ScenarioError(f"--set {item!r}: the key is empty")
+        try:
+            value = tomllib.loads(f"v = {raw.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = raw.strip()
+        out[key] = value
+    return out
+
+
+def apply_overrides(data: dict, overrides: dict) -> dict:
+    """Set dotted ``overrides`` into the nested file ``data`` (a copy)."""
+    import copy
+
+    data = copy.deepcopy(data)
+    for key, value in overrides.items():
+        parts = key.split(".")
+        node = data
+        for p in parts[:-1]:
+            nxt = node.setdefault(p, {})
+            if not isinstance(nxt, dict):
+                raise ScenarioError(f"--set {key}: {p!r} is a value, not a table")
+            node = nxt
+        node[parts[-1]] = value
+    return data
+
+
+def _flatten(d, prefix=""):
+    for k, v in d.items():
+        key = f"{prefix}.{k}" if prefix else k
+        if isinstance(v, dict):
+            yield from _flatten(v, key)
+        else:
+            yield key, v
+
+
+def _pydantic_error(section: str, e: pydantic.ValidationError, model) -> ScenarioError:
+    err = e.errors()[0]
+    loc = ".".join(str(x) for x in err["loc"])
+    key = f"{section}.{loc}" if loc else section
+    if err["type"] == "extra_forbidden":
+        return UnknownNameError(f"key in [{section}]", key, [f"{section}.{f}" for f in model.model_fields])
+    value = err.get("input")
+    ctx = err.get("ctx") or {}
+    rng = []
+    for op, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+        if op in ctx:
+            rng.append(f"{sym} {ctx[op]}")
+    if rng:
+        return ParameterError(key, value, " and ".join(rng))
+    if "expected" in ctx:
+        return ParameterError(key, value, f"one of {ctx['expected']}")
+    return ScenarioError(f"{key} = {value!r}: {err['msg']}")
+
+
+def load_scenario(path, overrides: dict | None = None) -> ScenarioSpec:
+    """Read and completely validate a scenario file (plus ``--set`` overrides)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {e.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"{path.name} is not valid TOML: {e}") from None
+    return scenario_from_dict(apply_overrides(data, overrides or {}), source=text, name=path.name)
+
+
+def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> ScenarioSpec:
+    """Validate the parsed contents of a scenario file."""
+    for key in data:
+        if key not in _TOP:
+            raise UnknownNameError("top-level key", key, _TOP)
+    if "params" not in data:
+        raise ScenarioError(f"{name}: needs 'params = \"NAME\"' naming a parameter set "
+                            f"({', '.join(param_registry.names())})")
+    if not isinstance(data["params"], str):
+        raise ParameterError("params", data["params"], "the name of a parameter set")
+    ps = param_registry.load(data["params"])
+    overrides = {}
+    for section in ("plant", "controller"):
+        sec = data.get(section, {})
+        if not isinstance(sec, dict):
+            raise ScenarioError(f"{section} must be a table, e.g. [{section}.stack]")
+        for key, value in _flatten(sec, section):
+            if key not in ps.parameters:
+                close = difflib.get_close_matches(key, list(ps.keys()), n=3, cutoff=0.6)
+                raise UnknownNameError(f"parameter of set {ps.name!r}", key, close or ps.keys())
+            overrides[key] = value
+    ps = ps.with_overrides(overrides)
+
+    sim = data.get("simulation")
+    if not isinstance(sim, dict):
+        raise ScenarioError(f"{name}: needs a [simulation] table with at least 'duration'")
+    try:
+        s = SimulationSection.model_validate(sim)
+    except pydantic.ValidationError as e:
+        raise _pydantic_error("simulation", e, SimulationSection) from None
+    signals = {}
+    for sig_name, body in (data.get("signals") or {}).items():
+        if not isinstance(body, dict):
+            raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
+        try:
+            signals[sig_name] = _signal(sig_name, SignalSection.model_validate(body))
+        except pydantic.ValidationError as e:
+            raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
+    initial = data.get("initial") or {}
+    for k, v in initial.items():
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ParameterError(f"initial.{k}", v, "a number")
+    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps)
+    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
+    desc = data.get("description", "")
+    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source)

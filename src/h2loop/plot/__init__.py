@@ -1,0 +1,1 @@
+"""Matplotlib figures: run overviews and the papers' figures regenerated."""
