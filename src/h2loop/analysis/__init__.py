@@ -12,6 +12,10 @@ from .interaction import rga as rga
 from .interaction import rga_number as rga_number
 from .interaction import scale as scale
 from .interaction import singular_values as singular_values
+from .linearize import LinearSystem as LinearSystem
+from .linearize import frequency_response as frequency_response
+from .linearize import linearize as linearize
+from .linearize import steady_state_gain as steady_state_gain
 from .metrics import change_info as change_info
 from .metrics import energy as energy
 from .metrics import iae as iae
@@ -19,3 +23,5 @@ from .metrics import ise as ise
 from .metrics import itae as itae
 from .metrics import step_info as step_info
 from .metrics import step_metrics as step_metrics
+from .operating_point import OperatingPoint as OperatingPoint
+from .operating_point import find_operating_point as find_operating_point
