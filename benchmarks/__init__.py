@@ -1,0 +1,1 @@
+"""h2loop's benchmarks: workloads with their baselines run in the same process (``python -m benchmarks``)."""
