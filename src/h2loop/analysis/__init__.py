@@ -3,6 +3,8 @@
 Imports :mod:`h2loop.core` only, never a concrete model.
 """
 
+from .fopdt import FOPDT as FOPDT
+from .fopdt import fit_fopdt as fit_fopdt
 from .interaction import condition_number as condition_number
 from .interaction import finite_difference_gains as finite_difference_gains
 from .interaction import mri as mri
@@ -25,3 +27,11 @@ from .metrics import step_info as step_info
 from .metrics import step_metrics as step_metrics
 from .operating_point import OperatingPoint as OperatingPoint
 from .operating_point import find_operating_point as find_operating_point
+from .tuning import PIDGains as PIDGains
+from .tuning import imc as imc
+from .tuning import ise_plus_effort as ise_plus_effort
+from .tuning import optimize_pi as optimize_pi
+from .tuning import simc as simc
+from .tuning import ultimate_gain as ultimate_gain
+from .tuning import ziegler_nichols as ziegler_nichols
+from .tuning import ziegler_nichols_ultimate as ziegler_nichols_ultimate

@@ -137,15 +137,15 @@ def linearize(plant: AbstractPlant, x0, u0=None, params=None, *, t: float = 0.0,
     def f(x, u):
         return plant.f(t, x, u, p)
 
-    xj, uj = jnp.asarray(x0), jnp.asarray(u0)
-    A, B = (np.asarray(a) for a in jax.jacfwd(f, argnums=(0, 1))(xj, uj))
-    C, D = (np.asarray(a) for a in jax.jacfwd(y, argnums=(0, 1))(xj, uj))
+    # one compiled function (cheaper than dispatching every primitive of f and g eagerly)
+    jac = jax.jit(lambda x, u: (jax.jacfwd(f, argnums=(0, 1))(x, u), jax.jacfwd(y, argnums=(0, 1))(x, u),
+                                y(x, u)))
+    (A, B), (C, D), y0 = jax.tree_util.tree_map(np.asarray, jac(jnp.asarray(x0), jnp.asarray(u0)))
     for name, M in (("A", A), ("B", B), ("C", C), ("D", D)):
         if not np.all(np.isfinite(M)):
             raise ParameterError(f"Jacobian {name}", "non-finite entries",
                                  "finite derivatives at the operating point",
                                  hint="f or g is not differentiable there (e.g. at a clip or sqrt(0))")
-    y0 = np.asarray(y(xj, uj))
     return LinearSystem(A=A, B=B.reshape(n, m), C=C.reshape(-1, n), D=D.reshape(-1, m),
                         states=tuple(plant.states), inputs=tuple(plant.inputs),
                         outputs=tuple(v for _, _, v in sel), x0=x0, u0=u0, y0=y0)

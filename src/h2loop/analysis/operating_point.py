@@ -190,6 +190,6 @@ def find_operating_point(plant: AbstractPlant, u0, x_guess=None, params=None, *,
     x = z[:n]
     u = u0.copy()
     u[free] = z[n:]
-    y = np.asarray(plant.g(t, jnp.asarray(x), jnp.asarray(u), p))
+    y = np.asarray(jax.jit(lambda x, u: plant.g(t, x, u, p))(jnp.asarray(x), jnp.asarray(u)))
     return OperatingPoint(x=x, u=u, y=y, states=tuple(plant.states), inputs=tuple(plant.inputs),
                           outputs=tuple(plant.outputs), residual=resid, iterations=it, converged=converged)
