@@ -45,6 +45,37 @@ def _parser() -> argparse.ArgumentParser:
     rp.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     rp.set_defaults(func=_cmd_reproduce)
 
+    sw = sub.add_parser("sweep", help="run a design sweep (or: sweep summary DIR, sweep plot DIR)",
+                        description="Run every design of a sweep file as chunked, vmapped simulations; results "
+                        "go to a Parquet dataset in --out, one row per design. Re-running finishes an "
+                        "interrupted sweep without recomputing. See also `h2loop sweep summary --help` and "
+                        "`h2loop sweep plot --help`.")
+    sw.add_argument("sweep", help="sweep file (TOML)")
+    sw.add_argument("--out", required=True, help="output folder (the dataset)")
+    sw.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a key of the sweep file, e.g. chunk_size=64")
+    g = sw.add_mutually_exclusive_group()
+    g.add_argument("--workers", type=int, metavar="N", help="start a local Dask cluster of N worker processes")
+    g.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="use an existing dask.distributed cluster")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.set_defaults(func=_cmd_sweep)
+
+    ss = sub.add_parser("sweep-summary", help=argparse.SUPPRESS, prog="h2loop sweep summary",
+                        description="Print the best designs of a sweep by a metric.")
+    ss.add_argument("dir", help="the sweep's output folder")
+    ss.add_argument("--best", required=True, metavar="METRIC", help="metric to rank by (smallest first)")
+    ss.add_argument("--max", action="store_true", help="largest first")
+    ss.add_argument("-n", type=int, default=10, help="how many designs (default 10)")
+    ss.set_defaults(func=_cmd_sweep_summary)
+
+    sp = sub.add_parser("sweep-plot", help=argparse.SUPPRESS, prog="h2loop sweep plot",
+                        description="Heat map of a metric over two parameters and a parallel-coordinates plot.")
+    sp.add_argument("dir", help="the sweep's output folder")
+    sp.add_argument("--metric", required=True, help="metric to show")
+    sp.add_argument("--x", required=True, help="parameter on the x axis")
+    sp.add_argument("--y", required=True, help="parameter on the y axis")
+    sp.set_defaults(func=_cmd_sweep_plot)
+
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
                        description="Reproduce all studies into one report and print where it is.")
     d.add_argument("--out", default="results", help="output folder (default: results)")
@@ -61,6 +92,9 @@ def _usage(parser):
 def main(argv=None) -> int:
     """Entry point of the ``h2loop`` command; returns the exit status."""
     parser = _parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if len(argv) >= 2 and argv[0] == "sweep" and argv[1] in ("summary", "plot"):
+        argv = [f"sweep-{argv[1]}", *argv[2:]]
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
@@ -124,6 +158,68 @@ def _cmd_params_show(args):
         console.print(f"{key:{width}s} = {p.value!r} {p.unit}   valid {p.valid}{tag}{src}  {p.description}",
                       soft_wrap=True, markup=False)
     return 0
+
+
+def _cmd_sweep(args):
+    from ..io import parse_overrides
+    from ..sweep import load_sweep, run_sweep
+    from .console import console
+
+    overrides = parse_overrides(args.overrides)
+    spec = load_sweep(args.sweep, overrides)
+    _enable_cache()
+    backend = "dask" if (args.workers or args.scheduler) else "local"
+    rep = run_sweep(spec, args.out, backend=backend, workers=args.workers, scheduler=args.scheduler,
+                    progress=not args.no_progress, overrides=overrides)
+    console.print(f"{rep.total} designs: {rep.skipped} already done, {rep.computed} computed "
+                  f"({rep.failed} failed, {rep.invalid} invalid) in {rep.wall_s:.1f} s "
+                  f"({rep.designs_per_s:.1f} designs/s, {backend} backend) → {rep.out_dir}/results")
+    return 0
+
+
+def _cmd_sweep_summary(args):
+    import pandas as pd
+
+    from ..sweep import best_designs, read_results
+    from .console import console
+
+    df = read_results(args.dir)
+    counts = df["status"].value_counts().to_dict() if not df.empty else {}
+    console.print(f"{len(df)} designs recorded: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    best = best_designs(args.dir, args.best, n=args.n, maximize=args.max)
+    with pd.option_context("display.width", 200, "display.max_columns", 50):
+        console.print(best.to_string(index=False), markup=False)
+    return 0
+
+
+def _cmd_sweep_plot(args):
+    from pathlib import Path
+
+    from ..plot.sweep import heatmap, parallel_coordinates
+    from ..sweep import read_results
+    from ..sweep.summary import metric_columns
+    from .console import console
+
+    df = read_results(args.dir)
+    if df.empty:
+        from ..core.errors import H2loopError
+
+        raise H2loopError(f"no results in {args.dir}")
+    if args.metric not in metric_columns(df):
+        from ..core.errors import UnknownNameError
+
+        raise UnknownNameError("metric", args.metric, metric_columns(df))
+    out = Path(args.dir)
+    h = heatmap(df, args.x, args.y, args.metric, out / f"heatmap_{_safe(args.metric)}.png")
+    params = [c for c in df.columns if not c.startswith(("metric:", "trajectory:")) and c not in
+              ("key", "status", "message")]
+    pc = parallel_coordinates(df, params, args.metric, out / f"parallel_{_safe(args.metric)}.png")
+    console.print(f"{h}\n{pc}")
+    return 0
+
+
+def _safe(name):
+    return "".join(ch if ch.isalnum() else "_" for ch in name)
 
 
 def _cmd_reproduce(args):

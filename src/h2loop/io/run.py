@@ -16,16 +16,24 @@ from ..sim import simulate
 from .results import write_csv, write_json, write_parquet
 from .scenario_file import ScenarioSpec
 
-__all__ = ["run_spec", "write_run"]
+__all__ = ["run_spec", "write_run", "prepare"]
 
 
-def run_spec(spec: ScenarioSpec):
-    """Simulate a validated scenario; return ``(system, trajectory, summary)``."""
-    system = spec.system()
+def prepare(spec: ScenarioSpec, params=None):
+    """The system of ``spec`` (or of ``params``, a variant of its set) and the scenario with its signals."""
+    from ..systems import build
+
+    system = build(spec.params if params is None else params)
     signals = dict(system.signals) | dict(spec.signals)
     initial = dict(system.initial_state) | dict(spec.scenario.initial_state)
     scenario = dataclasses.replace(spec.scenario, signals=signals, initial_state=initial)
     _check_signals(system, scenario)
+    return system, scenario
+
+
+def run_spec(spec: ScenarioSpec):
+    """Simulate a validated scenario; return ``(system, trajectory, summary)``."""
+    system, scenario = prepare(spec)
     t0 = time.perf_counter()
     traj = simulate(system.plant, system.controllers, scenario)
     wall = time.perf_counter() - t0

@@ -1,0 +1,59 @@
+"""The Dask backend: each chunk is one task on a dask.distributed cluster (never one task per design).
+
+``scheduler="tcp://HOST:PORT"`` joins an existing cluster; ``workers=N`` starts a LocalCluster of N worker
+processes. A task writes its chunk's Parquet file itself (atomically) and skips a chunk whose file already
+exists, so a task retried after its worker died loses no design and writes none twice. Workers load the sweep
+file themselves: on a cluster of several machines it must be readable at the same path on each.
+"""
+
+from __future__ import annotations
+
+from ..core.errors import H2loopError
+from .dataset import part_path, write_part
+from .designs import design_key
+
+__all__ = ["run_dask", "chunk_task"]
+
+
+def chunk_task(sweep_path: str, overrides: dict | None, chunk: list[dict], out_dir: str) -> list[str]:
+    """Worker side: simulate one chunk and write its file; return the statuses (read back if it existed)."""
+    import h2loop  # noqa: F401  (float64 on the worker)
+    import pyarrow.parquet as pq
+
+    from .runner import run_chunk
+    from .spec import load_sweep
+
+    spec = load_sweep(sweep_path, overrides)
+    path = part_path(out_dir, [design_key(spec.fingerprint, d) for d in chunk])
+    if path.exists():
+        return pq.read_table(path, columns=["status"]).column("status").to_pylist()
+    rows = run_chunk(spec, chunk)
+    write_part(out_dir, rows)
+    return [r["status"] for r in rows]
+
+
+def run_dask(spec, out_dir, chunks, workers=None, scheduler=None, overrides=None):
+    """Submit every chunk as a task; yield each chunk's statuses as its task completes."""
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise H2loopError("the dask backend needs dask.distributed: pip install 'h2loop[dask]'") from None
+    if not chunks:
+        return
+    cluster = None
+    if scheduler:
+        client = Client(scheduler, timeout="20s")
+    else:
+        cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    try:
+        futures = [client.submit(chunk_task, str(spec.path), overrides, chunk, str(out_dir), pure=False,
+                                 retries=3, key=f"h2loop-chunk-{part_path(out_dir, [design_key(spec.fingerprint, d) for d in chunk]).stem}")
+                   for chunk in chunks]
+        for fut in as_completed(futures):
+            yield fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

@@ -1,0 +1,99 @@
+"""One chunk of a sweep: build each design's parameters, run them as one vmapped batch, score each design.
+
+A design whose parameters are out of range is recorded as ``invalid`` with the message and not simulated; one
+whose simulation fails (solver failure, NaN) is recorded as ``failed``. Chunks are padded to the full chunk
+size (by repeating a valid design) so every chunk has the same shape: one compilation serves the whole sweep,
+and a design's numbers do not depend on which chunk it ran in.
+"""
+
+from __future__ import annotations
+
+import math
+
+import equinox as eqx
+import jax
+import numpy as np
+
+from ..core.errors import H2loopError
+from ..io.run import prepare
+from ..sim import batch, stack, status_message
+from .designs import design_key
+
+__all__ = ["run_chunk", "flatten_metrics"]
+
+
+def flatten_metrics(summary: dict, prefix: str = "") -> dict:
+    """Scalar numbers of a (nested) summary dict, keys joined with '/'."""
+    out = {}
+    for k, v in summary.items():
+        key = f"{prefix}/{k}" if prefix else str(k)
+        if isinstance(v, dict):
+            out.update(flatten_metrics(v, key))
+        elif isinstance(v, bool | np.bool_):
+            out[key] = float(v)
+        elif isinstance(v, int | float | np.number):
+            out[key] = float(v)
+    return out
+
+
+def _params_of(system):
+    return system.plant.params, tuple(c.params for c in system.controllers)
+
+
+def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
+    """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design."""
+    ref_system, scenario = prepare(spec.base) if ref is None else ref
+    ref_static = eqx.partition((ref_system.plant, ref_system.controllers), eqx.is_array)[1]
+    ref_tree = jax.tree_util.tree_structure(_params_of(ref_system))
+    rows, valid, trees = [], [], []
+    for design in chunk:
+        row = {"key": design_key(spec.fingerprint, design), **design, "status": "ok", "message": ""}
+        try:
+            system, _ = prepare(spec.base, spec.base.params.with_overrides(design))
+            tree = _params_of(system)
+            static = eqx.partition((system.plant, system.controllers), eqx.is_array)[1]
+            if jax.tree_util.tree_structure(tree) != ref_tree or not eqx.tree_equal(static, ref_static):
+                raise H2loopError("this design changes the structure of the system (not only numbers); "
+                                  "sweep it in separate sweeps")
+        except H2loopError as e:
+            row.update(status="invalid", message=str(e))
+            rows.append(row)
+            continue
+        valid.append(len(rows))
+        trees.append(tree)
+        rows.append(row)
+    if not valid:
+        return rows
+    n_pad = spec.chunk_size - len(trees)
+    trees = trees + [trees[0]] * max(n_pad, 0)
+    pp = stack([t[0] for t in trees])
+    cps = tuple(stack([t[1][i] for t in trees]) for i in range(len(ref_system.controllers)))
+    traj = batch(ref_system.plant, ref_system.controllers, scenario, plant_params=pp,
+                 controller_params=cps if ref_system.controllers else None)
+    keep = spec.keep
+    for j, i in enumerate(valid):
+        row = rows[i]
+        code = int(np.asarray(traj.status)[j])
+        if code:
+            t_fail = traj.meta["fail_time [s]"][j]
+            when = f" at t = {t_fail:g} s" if math.isfinite(t_fail) else ""
+            row.update(status="failed", message=f"simulation failed{when}: {status_message(code)}")
+            continue
+        tj = traj.design(j)
+        if ref_system.postprocess is not None:
+            tj = ref_system.postprocess(tj)
+        metrics = flatten_metrics(ref_system.summarize(tj)) if ref_system.summarize else {}
+        metrics |= {f"final/{k}": float(v[-1]) for k, v in tj.columns.items()}
+        if keep.metrics is not None:
+            missing = [m for m in keep.metrics if m not in metrics]
+            if missing:
+                raise H2loopError(f"keep.metrics: unknown metric(s) {missing}; this system gives "
+                                  + ", ".join(sorted(metrics)))
+            metrics = {m: metrics[m] for m in keep.metrics}
+        undefined = [k for k, v in metrics.items() if not math.isfinite(v)]
+        if undefined:  # e.g. a SettlingTime of a response that never settles: NaN in the dataset, said here
+            row["message"] = f"undefined metric(s) {undefined} (NaN)"
+        row.update({f"metric:{k}": v for k, v in metrics.items()})
+        for name in keep.trajectories:
+            row[f"trajectory:{name}"] = np.asarray(tj[name])[:: keep.every].tolist()
+    return rows

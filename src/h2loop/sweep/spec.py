@@ -1,0 +1,183 @@
+"""Sweep files (TOML): a scenario, the parameters to vary, what to keep per design, how to run.
+
+Format::
+
+    scenario = "../scenarios/first_order_pi.toml"   # relative to the sweep file
+    description = "PI gains over a grid"
+    method = "grid"               # grid (cartesian product) | lhs (Latin hypercube) | random
+    samples = 1000                # lhs / random only
+    seed = 1                      # lhs / random only
+    chunk_size = 128              # designs per vmapped chunk (one task on a cluster)
+
+    [set]                         # overrides of the scenario, as with `h2loop run --set`
+    "simulation.log_interval" = 0.5
+
+    [vary."controller.kp"]        # grid: values = [...] or start/stop/num (linear) or log = true
+    start = 0.5
+    stop = 4.0
+    num = 8
+    [vary."controller.ki"]        # lhs/random: low/high (and log = true for log-uniform)
+    values = [0.1, 0.3, 1.0]
+
+    [keep]
+    metrics = ["ISE", "IAE"]      # default: every scalar the system's summary gives
+    trajectories = ["output [-]"] # optional decimated trajectories, stored as lists per design
+    every = 10                    # keep every 10th logged sample
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import tomllib
+from pathlib import Path
+from typing import Literal
+
+import pydantic
+
+from ..core.errors import ParameterError, ScenarioError, UnknownNameError
+from ..io.scenario_file import ScenarioSpec, apply_overrides, scenario_from_dict
+
+__all__ = ["SweepSpec", "load_sweep", "VaryRange", "Keep"]
+
+_TOP = ("scenario", "description", "method", "samples", "seed", "chunk_size", "set", "vary", "keep")
+
+
+class _Strict(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="forbid")
+
+
+class VaryRange(_Strict):
+    """``[vary.KEY]``: a list, a linear/log grid, or a sampling range."""
+
+    values: list | None = None
+    start: float | None = None
+    stop: float | None = None
+    num: int | None = pydantic.Field(None, ge=1, le=1_000_000)
+    low: float | None = None
+    high: float | None = None
+    log: bool = False
+    integer: bool = False
+
+
+class Keep(_Strict):
+    """``[keep]``: metrics and decimated trajectories stored per design."""
+
+    metrics: list[str] | None = None
+    trajectories: list[str] = []
+    every: int = pydantic.Field(1, ge=1)
+
+
+class _Head(_Strict):
+    scenario: str
+    description: str = ""
+    method: Literal["grid", "lhs", "random"] = "grid"
+    samples: int | None = pydantic.Field(None, ge=1, le=100_000_000)
+    seed: int = 0
+    chunk_size: int = pydantic.Field(128, ge=1, le=1_000_000)
+    set: dict = {}
+    vary: dict[str, VaryRange]
+    keep: Keep = Keep()
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep: the base scenario, the varied keys and their ranges, and the run options."""
+
+    path: str
+    text: str
+    base: ScenarioSpec
+    base_data: dict
+    method: str
+    samples: int | None
+    seed: int
+    chunk_size: int
+    vary: dict
+    keep: Keep
+    description: str
+
+    @property
+    def fingerprint(self) -> str:
+        """Hash of the scenario with the sweep's overrides: part of every design's key."""
+        return hashlib.sha256(repr(sorted(_flat(self.base_data))).encode()).hexdigest()[:16]
+
+
+def _flat(d, prefix=""):
+    for k, v in d.items():
+        key = f"{prefix}.{k}" if prefix else k
+        if isinstance(v, dict):
+            yield from _flat(v, key)
+        else:
+            yield key, repr(v)
+
+
+def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
+    """Read and completely validate a sweep file, the scenario it names, and every varied key's range."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+        data = tomllib.loads(text)
+    except OSError as e:
+        raise ScenarioError(f"cannot read sweep file {str(path)!r}: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"{path.name} is not valid TOML: {e}") from None
+    data = apply_overrides(data, overrides or {})
+    for key in data:
+        if key not in _TOP:
+            raise UnknownNameError("top-level key of a sweep file", key, _TOP)
+    try:
+        head = _Head.model_validate(data)
+    except pydantic.ValidationError as e:
+        err = e.errors()[0]
+        loc = ".".join(str(x) for x in err["loc"])
+        if err["type"] == "extra_forbidden":
+            fields = VaryRange.model_fields if loc.startswith("vary") else (
+                Keep.model_fields if loc.startswith("keep") else _Head.model_fields)
+            raise UnknownNameError("key", loc, [loc.rsplit(".", 1)[0] + "." + f if "." in loc else f
+                                                for f in fields]) from None
+        if err["type"] == "missing":
+            raise ScenarioError(f"{path.name}: needs '{loc}'") from None
+        raise ParameterError(loc, err.get("input"), err["msg"]) from None
+    scen_path = (path.parent / head.scenario).resolve()
+    try:
+        scen_data = tomllib.loads(scen_path.read_text())
+    except OSError:
+        raise ParameterError("scenario", head.scenario, f"an existing scenario file (looked for {scen_path.name} "
+                             "next to the sweep file)") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"{scen_path.name} is not valid TOML: {e}") from None
+    base_data = apply_overrides(scen_data, head.set)
+    base = scenario_from_dict(base_data, source=scen_path.read_text(), name=scen_path.name)
+    if not head.vary:
+        raise ScenarioError(f"{path.name}: needs at least one [vary.\"KEY\"] table")
+    if head.method != "grid" and head.samples is None:
+        raise ScenarioError(f"{path.name}: method {head.method!r} needs 'samples'")
+    for key, rng in head.vary.items():
+        _check_range(base, key, rng, head.method)
+    return SweepSpec(str(path), text, base, base_data, head.method, head.samples, head.seed, head.chunk_size,
+                     dict(head.vary), head.keep, head.description)
+
+
+def _check_range(base: ScenarioSpec, key: str, rng: VaryRange, method: str):
+    p = base.params.parameter(key)  # unknown key -> close-match suggestion
+    name = f"vary.{key}"
+    if method == "grid":
+        if rng.values is not None:
+            if not rng.values or any(x is not None for x in (rng.start, rng.stop, rng.num)):
+                raise ScenarioError(f"{name}: give either 'values' or 'start', 'stop', 'num'")
+            for v in rng.values:
+                p.check(v, key)
+        else:
+            if None in (rng.start, rng.stop, rng.num):
+                raise ScenarioError(f"{name}: a grid needs 'values' or 'start', 'stop' and 'num'")
+            p.check(rng.start, key)
+            p.check(rng.stop, key)
+            if rng.log and (rng.start <= 0 or rng.stop <= 0):
+                raise ParameterError(f"{name}.start", rng.start, "> 0 for a log grid")
+    else:
+        if rng.low is None or rng.high is None or not rng.low < rng.high:
+            raise ScenarioError(f"{name}: method lhs/random needs 'low' < 'high'")
+        p.check(rng.low, key)
+        p.check(rng.high, key)
+        if rng.log and rng.low <= 0:
+            raise ParameterError(f"{name}.low", rng.low, "> 0 for log-uniform sampling")
