@@ -57,7 +57,7 @@ def write_comparison(path, rows) -> Path:
     for r in rows:
         rel = r.rel_error
         w.writerow([r.quantity, r.unit, _num(r.published), _num(r.reproduced),
-                    "" if rel is None else f"{rel:.6g}", r.source, r.note])
+                    "" if rel is None else f"{rel:.10g}", r.source, r.note])
     return write_text(path, buf.getvalue())
 
 
@@ -75,4 +75,4 @@ def markdown_table(rows) -> str:
 def _num(v):
     if v is None:
         return ""
-    return f"{v:.6g}"
+    return f"{v:.10g}"
