@@ -134,3 +134,18 @@ def test_to_statespace_without_python_control(monkeypatch, pendulum_point):
     monkeypatch.setitem(sys.modules, "control", None)  # makes `import control` raise ImportError
     with pytest.raises(H2loopError, match="pip install control"):
         pendulum_point[2].to_statespace()
+
+
+def test_docs_example_runs(capsys):
+    """Oracle: the example of docs/analysis.md runs as written; its printed RGA is the analytic one of the
+    tanks' steady map h1 = (u1 + 0.3 u2)², h2 = (u1 + 0.8 u2)²: at u = (1, 1), G = [[2.6, 0.78], [3.6, 2.88]],
+    λ11 = 1/(1 − 0.78·3.6/(2.6·2.88)) = 1.6."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).parents[1] / "docs" / "analysis.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert len(blocks) == 1
+    exec(compile(blocks[0], "docs/analysis.md", "exec"), {"__name__": "docs_example"})
+    out = capsys.readouterr().out
+    assert "[[ 1.6 -0.6]" in out and "('h1<-u1', 'h2<-u2')" in out

@@ -52,6 +52,11 @@ class FOPDT:
     method: str = "given"
 
     def __post_init__(self):
+        for name in ("gain", "dead_time", "time_constant"):
+            try:
+                object.__setattr__(self, name, float(getattr(self, name)))
+            except (TypeError, ValueError):
+                raise ParameterError(name, getattr(self, name), "a real number") from None
         if not np.isfinite(self.gain) or self.gain == 0:
             raise ParameterError("gain", self.gain, "a finite non-zero process gain K")
         if not (np.isfinite(self.dead_time) and self.dead_time >= 0):

@@ -62,6 +62,16 @@ class PIDGains:
     td: float = 0.0
     rule: str = ""
 
+    def __post_init__(self):
+        for name in ("kc", "ti", "td"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        if not np.isfinite(self.kc):
+            raise ParameterError("kc", self.kc, "a finite controller gain")
+        if not self.ti > 0:
+            raise ParameterError("ti", self.ti, "an integral time > 0 [s] (inf for no integral action)")
+        if not (np.isfinite(self.td) and self.td >= 0):
+            raise ParameterError("td", self.td, "a derivative time >= 0 [s]")
+
     @property
     def kp(self) -> float:
         return self.kc
