@@ -1,0 +1,104 @@
+"""The fuel-cell pedal-assist bicycle of parameter set ``hung2020``: plant, PAS/PI controller, grade schedule.
+
+``build(params)`` makes the :class:`~h2loop.models.bicycle.Bicycle` plant from the ``plant.*`` keys and the
+:class:`~h2loop.controllers.pas_pi.PasPI` controller from the ``controller.*`` keys (plus the plant constants
+it needs: K_b, R_a, R_w, L_c, F_h). The default ``grade`` signal is flat (G = 0); the slope scenarios replace
+it with the staircase :func:`slope_staircase` (0 → 1.7 % at 40 s → 2.6 % at 80 s).
+
+:func:`summarize` computes the reference specification's metrics (section 2, "Metrics") from the logged
+samples: window means over [35, 40), [75, 80), [115, 120) and [110, 120) s, maxima over the whole run and
+the flat maximum speed over [30, 40) s, the speed drops ``1 − v_stage / v_max,flat`` and the final values.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..controllers.pas_pi import PasPI
+from ..core.signal import Constant, Steps
+from ..models.bicycle import Bicycle, nest_values
+from .base import System
+
+__all__ = ["build", "controller_values", "summarize", "metrics", "slope_staircase", "WINDOWS", "OVERVIEW"]
+
+WINDOWS = {"flat": (35.0, 40.0), "grade 1.7 %": (75.0, 80.0), "grade 2.6 %": (115.0, 120.0),
+           "sweep": (110.0, 120.0)}
+"""Averaging windows [s] of the reference specification (half-open ``[a, b)``)."""
+FLAT_MAX_WINDOW = (30.0, 40.0)
+MEANS = ("stack power [W]", "stack current [A]", "propulsion force [N]", "speed [m/s]",
+         "hydrogen flow [lpm]", "hydrogen flow [SLPM]", "air flow [lpm]", "air flow [SLPM]")
+OVERVIEW = ("speed [m/s]", "distance [m]", "stack power [W]", "propulsion force [N]", "armature current [A]",
+            "converter ratio [-]", "hydrogen flow [lpm]", "air flow [lpm]", "grade [-]")
+
+
+def slope_staircase(times=(0.0, 40.0, 80.0), values=(0.0, 0.017, 0.026)) -> Steps:
+    """The paper's Fig. 10 grade schedule: 0 for t < 40 s, 1.7 % until 80 s, then 2.6 %."""
+    return Steps(list(times), list(values))
+
+
+def controller_values(params) -> dict:
+    """The numbers of the PAS/PI controller, from the ``controller.*`` and the shared ``plant.*`` keys."""
+    return {
+        "filter_time": params["controller.pas.filter_time"],
+        "full_assist_torque": params["controller.pas.full_assist_torque"],
+        "current_limit": params["controller.current_limit"],
+        "nominal_ratio": params["controller.nominal_ratio"],
+        "kp": params["controller.kp"], "ki": params["controller.ki"], "u_max": params["controller.u_max"],
+        "speed_reference": params["controller.speed_reference"],
+        "back_emf_constant": params["plant.motor.back_emf_constant"],
+        "resistance": params["plant.motor.resistance"],
+        "wheel_radius": params["plant.bike.wheel_radius"],
+        "crank_length": params["plant.bike.crank_length"],
+        "pedal_force": params["plant.rider.pedal_force"],
+    }
+
+
+def build(params) -> System:
+    """The bicycle system of a ``hung2020``-like parameter set (flat road unless a scenario sets ``grade``)."""
+    plant = Bicycle(nest_values(params.values("plant.")))
+    ctrl = PasPI(controller_values(params), sample_time=params["controller.sample_time"],
+                 speed_control=bool(params["controller.speed_control"]))
+    return System(plant, (ctrl,), {"grade": Constant(0.0)}, overview=OVERVIEW, summarize=summarize)
+
+
+def _window(t, a, b):
+    tol = 1e-9 * max(1.0, abs(b))
+    return (t >= a - tol) & (t < b - tol)
+
+
+def metrics(columns, t=None) -> dict:
+    """The specification's metrics from logged columns (arrays; a leading design axis is allowed).
+
+    Windows that the run does not cover completely are left out. Returns ``{name: float or array}``.
+    """
+    t = np.asarray(columns["time [s]"] if t is None else t)
+    t1 = t if t.ndim == 1 else t[0]
+    end = t1[-1]
+    out = {}
+    for key in ("distance [m]", "speed [m/s]", "stack energy [J]", "hydrogen used [mol]"):
+        out[f"final {key}"] = np.asarray(columns[key])[..., -1]
+    out["max speed [m/s]"] = np.max(columns["speed [m/s]"], axis=-1)
+    out["max propulsion force [N]"] = np.max(columns["propulsion force [N]"], axis=-1)
+    out["max stack power [W]"] = np.max(columns["stack power [W]"], axis=-1)
+    vmax_flat = None
+    if end >= FLAT_MAX_WINDOW[1] - 1e-9:
+        m = _window(t1, *FLAT_MAX_WINDOW)
+        vmax_flat = np.max(np.asarray(columns["speed [m/s]"])[..., m], axis=-1)
+        out["max flat speed [30, 40) s [m/s]"] = vmax_flat
+    for name, (a, b) in WINDOWS.items():
+        m = _window(t1, a, b)
+        if end < b - 1e-9 or not np.any(m):
+            continue
+        for key in MEANS:
+            if key in columns:
+                out[f"mean {key.split(' [')[0]} {name} [{key.split('[')[1]}"] = np.mean(
+                    np.asarray(columns[key])[..., m], axis=-1)
+        if vmax_flat is not None and name.startswith("grade"):
+            v_stage = np.mean(np.asarray(columns["speed [m/s]"])[..., m], axis=-1)
+            out[f"speed drop {name} [-]"] = 1.0 - v_stage / vmax_flat
+    return out
+
+
+def summarize(traj) -> dict:
+    """:func:`metrics` of a single-run trajectory as plain floats (for ``summary.json``)."""
+    return {k: float(v) for k, v in metrics(traj.columns).items()}
