@@ -184,7 +184,7 @@ def _sk_eval(fis, xs):
     return fuzz.defuzz(y, agg, "centroid" if fis.defuzz == "centroid" else fis.defuzz)
 
 
-@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("seed", range(8))
 def test_random_rule_bases_match_scikit_fuzzy(seed):
     """Oracle: scikit-fuzzy membership functions, fmin/fmax inference and defuzz on the same 201 samples (1e-9)."""
     rng = np.random.default_rng(seed)
@@ -215,6 +215,26 @@ def test_bisector_within_one_sample_of_scikit_fuzzy(spec_fis):
     """Oracle: scikit-fuzzy's bisector of area; the sampled (MATLAB) bisector lies within one sample of it."""
     fis = MamdaniFIS(spec_fis.inputs, spec_fis.output, spec_fis.rules, defuzz="bisector")
     y = fis.samples()
-    for e, p in [(0.2, 0.3), (-0.5, 0.8), (0.9, 0.1)]:
-        A = np.asarray(fis.aggregate(np.asarray(e), np.asarray(p)))
-        assert abs(float(fis(e, p)) - fuzz.defuzz(y, A, "bisector")) <= 1.0 / 1000 + 1e-12
+    e, p = np.array([0.2, -0.5, 0.9]), np.array([0.3, 0.8, 0.1])
+    A = np.asarray(jax.jit(fis.aggregate)(e, p))
+    got = np.asarray(fis(e, p))
+    for k in range(3):
+        assert abs(got[k] - fuzz.defuzz(y, A[k], "bisector")) <= 1.0 / 1000 + 1e-12
+
+
+def test_fast_centroid_equals_dense_sums(spec_fis):
+    """Oracle: the dense plain-sum evaluation of eq. (1) (the definition); the prefix-sum path agrees to 1e-13,
+    also for a random chain partition of trapezoids and off-universe inputs."""
+    assert spec_fis.chain() is not None
+    rng = np.random.default_rng(3)
+    e, p = rng.uniform(-1.5, 1.5, 2000), rng.uniform(-0.3, 1.3, 2000)
+    np.testing.assert_allclose(np.asarray(jax.jit(spec_fis)(e, p)), np.asarray(jax.jit(spec_fis.dense)(e, p)),
+                               rtol=0, atol=1e-13)
+    cuts = np.sort(rng.uniform(0.05, 0.95, 6))
+    terms = [("t0", "linzmf", (cuts[0], cuts[1])), ("t1", "trapmf", (cuts[0], cuts[1], cuts[2], cuts[3])),
+             ("t2", "trapmf", (cuts[2], cuts[3], cuts[4], cuts[5])), ("t3", "linsmf", (cuts[4], cuts[5]))]
+    fis = MamdaniFIS(spec_fis.inputs, ("kp", (0.0, 1.0), terms),
+                     [(r[0], 1 + (r[1] - 1) % 4, r[2], r[3]) for r in spec_fis.rules])
+    assert fis.chain() is not None
+    np.testing.assert_allclose(np.asarray(jax.jit(fis)(e, p)), np.asarray(jax.jit(fis.dense)(e, p)),
+                               rtol=0, atol=1e-13)

@@ -36,6 +36,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..core.errors import ParameterError, UnknownNameError
+from .fuzzy_fast import chain_plan, chain_sums
 from .fuzzy_membership import check_mf, membership
 
 __all__ = ["FuzzyVariable", "MamdaniFIS", "parse_rule", "DEFUZZ"]
@@ -119,6 +120,11 @@ def parse_rule(text: str, inputs, output) -> tuple[tuple[int, ...], int, float, 
     if not 0.0 <= w <= 1.0:
         raise ParameterError("rule weight", w, "[0, 1]")
     return tuple(idx), output.term_index(c.group("term")), w, conn
+
+
+@eqx.filter_jit
+def _jit_call(fis, *xs):  # compiled once per system and input shape; inlined when called under jit
+    return fis._call(*xs)
 
 
 class MamdaniFIS(eqx.Module):
@@ -275,8 +281,28 @@ class MamdaniFIS(eqx.Module):
         """Crisp output for inputs given positionally (arrays broadcast against each other)."""
         if len(xs) != len(self.inputs):
             raise ParameterError("inputs", len(xs), f"{len(self.inputs)} arrays ({self.input_names})")
+        return _jit_call(self, *(jnp.asarray(x, dtype=float) for x in xs))
+
+    def _call(self, *xs):
+        xs = jnp.broadcast_arrays(*xs)
+        plan = self.chain() if self.imp_method == "min" and self.defuzz == "centroid" and \
+            self.centroid == "samples" else None
+        if plan is None:
+            return self._crisp(self.aggregate(*xs))
+        with jax.ensure_compile_time_eval():
+            table, y = self.table(), self.samples()
+        total, moment = chain_sums(table, y, plan, self.consequent_levels(*xs))
+        return jnp.where(total > 0, moment / jnp.where(total > 0, total, 1.0), self.default)
+
+    def dense(self, *xs):
+        """The crisp output by the dense (batch × samples) evaluation of eq. (1) (reference path)."""
         xs = jnp.broadcast_arrays(*(jnp.asarray(x, dtype=float) for x in xs))
         return self._crisp(self.aggregate(*xs))
+
+    def chain(self):
+        """The fast-centroid plan of :mod:`~h2loop.controllers.fuzzy_fast`, or None (dense evaluation)."""
+        with jax.ensure_compile_time_eval():
+            return chain_plan(self.table())
 
     @property
     def input_names(self) -> tuple[str, ...]:
