@@ -18,7 +18,6 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from .adaptive import adaptive_advance
 from .plan import Plan
 from .rk4 import rk4_advance
 
@@ -35,6 +34,8 @@ STATUS_MESSAGES = {
 def _advance(plant, plan: Plan):
     if plan.method == "rk4":
         return rk4_advance(plant, plan.steps_per_tick, unroll=min(plan.steps_per_tick, 10))
+    from .adaptive import adaptive_advance  # diffrax is imported only when an adaptive solver is used
+
     return adaptive_advance(plant, plan.method, plan.rtol, plan.atol, plan.max_steps)
 
 
