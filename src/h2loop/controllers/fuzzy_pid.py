@@ -12,7 +12,8 @@ The FIS defaults to the specified 25-rule system (:func:`kp_scheduler`, shipped 
 ``params/maghfiroh2020_kp.fis``): error terms NB..PB on [-1, 1], power VMN..VMX and gain VSM..VB on [0, 1], six
 equal segments with breakpoints ``m / 6.0``, open shoulders, min/max, 1001-sample centroid.
 
-Default scaling (``params/maghfiroh2020.toml``): ``e_scale = 100 rpm``, ``p_scale = 12 V · 5.5 A = 66 W``,
+Scaling of seed 001's system (``params/maghfiroh2020.toml``): ``e_scale = 50 rpm``, ``p_scale = 132 W``
+(twice 12 V · 5.5 A; both chosen on a grid as the least energy at ISE within 1 % of the PID),
 ``Kp = 0.6 Kp_n`` so that the medium gain (Kp_n = 0.5) is the published PID's Kp = 0.3, with
 ``K_I = Ki/Kp = 0.386/0.3`` and ``K_D = Kd/Kp = 0.042/0.3`` fixed: at Kp = 0.3 the controller is the PID.
 """
