@@ -48,14 +48,14 @@ class PasPI(AbstractController):
     sample_time : float
         T_s [s] (0.01 in the reference).
     speed_control : bool
-        Whether the PI loop sets the demand (else ``u = d_0``).
+        Whether the PI loop sets the demand (else ``u = d_0``); kept in ``params`` as 1.0 / 0.0 so that runs
+        with and without control can share one compiled loop (and one vmapped batch).
     output : str
         Name of the written plant input (default ``"converter ratio"``).
     """
 
     params: dict
     sample_time: float = eqx.field(static=True)
-    speed_control: bool = eqx.field(static=True)
     outputs: tuple = eqx.field(static=True)
 
     def __init__(self, params, sample_time: float = 0.01, speed_control: bool = False,
@@ -72,9 +72,9 @@ class PasPI(AbstractController):
             raise ParameterError("controller.sample_time", sample_time, "(0, inf) s")
         if not isinstance(speed_control, bool):
             raise ParameterError("controller.speed_control", speed_control, "true or false")
+        vals["speed_control"] = 1.0 if speed_control else 0.0  # a number, so one compiled loop serves both
         self.params = vals
         self.sample_time = float(sample_time)
-        self.speed_control = speed_control
         self.outputs = (Variable(output, "-", "converter voltage ratio d_n"),
                         Variable("assist level", "-", "PAS assist level s_n"),
                         Variable("speed demand", "-", "demand u_n before PAS gating and limits"))
@@ -92,15 +92,15 @@ class PasPI(AbstractController):
         tau_bar = tau_bar + (ts / p["filter_time"]) * (tau_c - tau_bar)
         s = jnp.clip(tau_bar / p["full_assist_torque"], 0.0, 1.0)
         e = p["speed_reference"] - v
-        u = p["nominal_ratio"] + p["kp"] * e + integ if self.speed_control else p["nominal_ratio"] + 0.0 * e
+        on = p["speed_control"] > 0.5
+        u = jnp.where(on, p["nominal_ratio"] + p["kp"] * e + integ, p["nominal_ratio"])
         v_s = y["stack voltage"]
         omega = v / p["wheel_radius"]
         num = p["back_emf_constant"] * omega + p["resistance"] * p["current_limit"]
         d_lim = jnp.where(v_s > 0.0, num / jnp.where(v_s > 0.0, v_s, 1.0), 0.0)
         d = jnp.maximum(0.0, jnp.minimum(s * jnp.clip(u, 0.0, p["u_max"]), d_lim))
-        if self.speed_control:
-            hold = ((d < u) & (e > 0.0)) | ((u < 0.0) & (e < 0.0))
-            integ = jnp.where(hold, integ, integ + p["ki"] * ts * e)
+        hold = ((d < u) & (e > 0.0)) | ((u < 0.0) & (e < 0.0)) | ~on
+        integ = jnp.where(hold, integ, integ + p["ki"] * ts * e)
         out = {self.outputs[0].name: d, "assist level": s, "speed demand": u}
         return out, (tau_bar, integ)
 

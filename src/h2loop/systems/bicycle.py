@@ -66,12 +66,23 @@ def _window(t, a, b):
     return (t >= a - tol) & (t < b - tol)
 
 
-def metrics(columns, t=None) -> dict:
+def metrics(columns, windows=None, flat_max_window=FLAT_MAX_WINDOW) -> dict:
     """The specification's metrics from logged columns (arrays; a leading design axis is allowed).
+
+    Parameters
+    ----------
+    columns : mapping of label to array
+        A trajectory's columns.
+    windows : mapping of str to (float, float), optional
+        Averaging windows ``[a, b)`` [s] by name; default :data:`WINDOWS`. Names starting with ``"grade"``
+        also give the speed drop ``1 − v_window / v_max,flat``.
+    flat_max_window : (float, float)
+        Window of the flat maximum speed [s].
 
     Windows that the run does not cover completely are left out. Returns ``{name: float or array}``.
     """
-    t = np.asarray(columns["time [s]"] if t is None else t)
+    windows = WINDOWS if windows is None else windows
+    t = np.asarray(columns["time [s]"])
     t1 = t if t.ndim == 1 else t[0]
     end = t1[-1]
     out = {}
@@ -81,11 +92,11 @@ def metrics(columns, t=None) -> dict:
     out["max propulsion force [N]"] = np.max(columns["propulsion force [N]"], axis=-1)
     out["max stack power [W]"] = np.max(columns["stack power [W]"], axis=-1)
     vmax_flat = None
-    if end >= FLAT_MAX_WINDOW[1] - 1e-9:
-        m = _window(t1, *FLAT_MAX_WINDOW)
+    if end >= flat_max_window[1] - 1e-9:
+        m = _window(t1, *flat_max_window)
         vmax_flat = np.max(np.asarray(columns["speed [m/s]"])[..., m], axis=-1)
         out["max flat speed [30, 40) s [m/s]"] = vmax_flat
-    for name, (a, b) in WINDOWS.items():
+    for name, (a, b) in windows.items():
         m = _window(t1, a, b)
         if end < b - 1e-9 or not np.any(m):
             continue

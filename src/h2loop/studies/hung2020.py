@@ -1,0 +1,211 @@
+"""Hung & Lim (2020): the fuel-cell pedal-assist bicycle, its design sweeps and the slope test, reproduced.
+
+``reproduce(out_dir)`` runs parameter set ``hung2020`` (the reference specification's complete model) through
+the paper's scenarios, each family as one vmapped batch (:func:`h2loop.sim.batch`):
+
+- Fig. 3: human power only (motor unpowered, d ≡ 0), rider mass 55-95 kg with F_h = 125 N · M_r / 75 kg;
+- Figs. 4-6: k = 10, 20, 30, 40 cells at 1.5 bar, flat road, no speed control;
+- Figs. 7-9: hydrogen pressure 1.0-3.5 bar at k = 40;
+- Fig. 10: the grade staircase 0 → 1.7 % (40 s) → 2.6 % (80 s), without and with PI speed control.
+
+It writes ``out_dir/hung2020/comparison.csv`` (published numbers from
+``studies/data/hung2020_published.toml``), the figures and ``report.md`` with the spec's reference values
+(section 6) and the physical-consistency findings (:mod:`h2loop.studies.hung2020_consistency`).
+Metrics follow the spec: stack power, flows and speeds are window means of the logged samples, forces and
+speeds ``max`` over the run, distances final values.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+
+from .. import params as param_registry
+from .. import sim
+from ..core.scenario import Scenario, SolverOptions
+from ..core.signal import Constant
+from ..io.atomic import write_text
+from ..models import pem_stack as pem
+from ..systems import bicycle as bike
+from . import hung2020_consistency as consistency
+from . import hung2020_figures as figs
+from .comparison import load_published, markdown_table, write_comparison
+from .hung2020_rows import comparison_rows, reference_rows
+
+__all__ = ["reproduce", "Setup", "FULL", "QUICK", "run_all"]
+
+STUDY = "hung2020"
+TITLE = "Hung & Lim (2020): fuel-cell pedal-assist bicycle"
+RK4 = SolverOptions("rk4", 1e-3)
+
+
+@dataclasses.dataclass(frozen=True)
+class Setup:
+    """Durations and designs of one reproduction (the full paper, or the reduced test version)."""
+
+    duration: float
+    stages: tuple[float, float]
+    cells: tuple[float, ...]
+    pressures: tuple[float, ...]
+    masses: tuple[float, ...]
+
+    @property
+    def windows(self) -> dict:
+        """The spec's windows, scaled to the stages: last 5 s of each stage, last 10 s for the sweep."""
+        (t1, t2), T = self.stages, self.duration
+        return {"flat": (t1 - 5, t1), "grade 1.7 %": (t2 - 5, t2), "grade 2.6 %": (T - 5, T),
+                "sweep": (T - 10, T)}
+
+    @property
+    def flat_max_window(self) -> tuple[float, float]:
+        """The last 10 s of the flat stage ([30, 40) s in the paper's run)."""
+        return (self.stages[0] - 10, self.stages[0])
+
+
+FULL = Setup(120.0, (40.0, 80.0), (10.0, 20.0, 30.0, 40.0), (1.0, 1.5, 2.0, 2.5, 3.0, 3.5),
+             (55.0, 65.0, 75.0, 85.0, 95.0))
+QUICK = Setup(20.0, (8.0, 14.0), (10.0, 40.0), (1.0, 3.5), (55.0, 95.0))
+
+
+def _plant_variants(plant, changes):
+    out = []
+    for ch in changes:
+        pp = {g: dict(v) for g, v in plant.params.items()}
+        for (group, key), value in ch.items():
+            pp[group][key] = float(value)
+        out.append(pp)
+    return sim.stack(out)
+
+
+def run_all(setup: Setup, progress=None) -> dict:
+    """Run every scenario family of the study; return ``{family: (trajectory, labels, metrics)}``."""
+    say = progress or (lambda step: None)
+    ps = param_registry.load(STUDY)
+    system = bike.build(ps)
+    plant, ctrls = system.plant, system.controllers
+    T = setup.duration
+    flat = Scenario(T, {"grade": Constant(0.0)}, solver=RK4)
+    t1, t2 = setup.stages
+    slope = Scenario(T, {"grade": bike.slope_staircase((0.0, t1, t2))}, solver=RK4)
+    out = {}
+
+    def done(name, traj, labels):
+        out[name] = (traj, labels, bike.metrics(traj.columns, setup.windows, setup.flat_max_window))
+
+    say("Fig. 3: human power only, rider masses")
+    m0, f0 = ps["plant.rider.mass"], ps["plant.rider.pedal_force"]
+    human = Scenario(T, {"grade": Constant(0.0), "converter ratio": Constant(0.0)}, solver=RK4,
+                     tick=ps["controller.sample_time"])
+    pp = _plant_variants(plant, [{("rider", "mass"): m, ("rider", "pedal_force"): f0 * m / m0}
+                                 for m in setup.masses])
+    done("rider", sim.batch(plant, None, human, plant_params=pp), [f"M_r = {m:g} kg" for m in setup.masses])
+
+    say("Figs. 4-6: number of cells")
+    pp = _plant_variants(plant, [{("stack", "cells"): k} for k in setup.cells])
+    done("cells", sim.batch(plant, ctrls, flat, plant_params=pp), [f"k = {k:g}" for k in setup.cells])
+
+    say("Figs. 7-9: hydrogen pressure")
+    pp = _plant_variants(plant, [{("stack", "fuel_pressure"): p} for p in setup.pressures])
+    done("pressure", sim.batch(plant, ctrls, flat, plant_params=pp),
+         [f"P_H2 = {p:g} bar" for p in setup.pressures])
+
+    say("Fig. 10: slope without and with control")
+    cp = dict(ctrls[0].params)
+    cps = sim.stack([{**cp, "speed_control": 0.0}, {**cp, "speed_control": 1.0}])
+    done("slope", sim.batch(plant, ctrls, slope, controller_params=cps),
+         ["without control", "with PI control"])
+    return out
+
+
+def _figures(runs, ps, d: Path) -> list[Path]:
+    paths = []
+    tr, lab, _ = runs["rider"]
+    paths.append(figs.fig_rider_mass(tr, lab, d / "fig03_rider_mass.png"))
+    tr, lab, _ = runs["cells"]
+    paths.append(figs.fig_time_series(tr, "stack power [W]", lab, d / "fig04_cells_power.png",
+                                      "Fig. 4: stack power, number of cells", "stack power [W]"))
+    paths.append(figs.fig_time_series(tr, "propulsion force [N]", lab, d / "fig05_cells_force.png",
+                                      "Fig. 5: propulsion force, number of cells", "propulsion force [N]"))
+    paths.append(figs.fig_motion(tr, lab, d / "fig06_cells_motion.png", "Fig. 6: number of cells"))
+    tr, lab, _ = runs["pressure"]
+    paths.append(figs.fig_time_series(tr, "stack power [W]", lab, d / "fig07_pressure_power.png",
+                                      "Fig. 7: stack power, hydrogen pressure", "stack power [W]"))
+    paths.append(figs.fig_time_series(tr, "propulsion force [N]", lab, d / "fig08_pressure_force.png",
+                                      "Fig. 8: propulsion force, hydrogen pressure", "propulsion force [N]"))
+    paths.append(figs.fig_motion(tr, lab, d / "fig09_pressure_motion.png", "Fig. 9: hydrogen pressure"))
+    tr, lab, _ = runs["slope"]
+    paths.append(figs.fig_slope(tr, lab, d / "fig10_slope.png"))
+    sp = {k.split(".")[-1]: v for k, v in ps.values("plant.stack.").items()}
+    curves = [pem.polarization_curve({**sp, "fuel_pressure": p}, n=300) for p in (1.0, 3.5)]
+    paths.append(figs.fig_polarization(curves, ["1.0 bar", "3.5 bar"], d / "stack_polarization.png"))
+    return paths
+
+
+def reproduce(out_dir, quick: bool = False, progress=None) -> dict:
+    """Reproduce the study into ``out_dir/hung2020`` (``quick``: 20 s runs, fewer designs, for tests).
+
+    Returns a summary: ``title``, ``rows`` (:class:`~h2loop.studies.comparison.Row`), ``figures``,
+    ``comparison``, ``report``, ``settings`` and ``wall_s``.
+    """
+    t0 = time.perf_counter()
+    setup = QUICK if quick else FULL
+    d = Path(out_dir) / STUDY
+    d.mkdir(parents=True, exist_ok=True)
+    ps = param_registry.load(STUDY)
+    pub = load_published(STUDY)
+    runs = run_all(setup, progress)
+    say = progress or (lambda step: None)
+    say("comparison, figures and report")
+    rows = comparison_rows(runs, pub, ps, setup)
+    comp = write_comparison(d / "comparison.csv", rows)
+    paths = _figures(runs, ps, d)
+    ref = reference_rows(runs, setup) if setup == FULL else []
+    text, _ = consistency.findings(pub, ps, _contrast(runs, setup))
+    report = write_text(d / "report.md", _report(rows, ref, text, paths, setup, quick))
+    settings = {"parameter set": ps.name, "solver": "rk4, h = 1 ms, T_s = 10 ms",
+                "duration [s]": setup.duration, "mode": "quick" if quick else "full"}
+    return {"title": TITLE, "rows": rows, "figures": paths, "comparison": comp, "report": report,
+            "settings": settings, "wall_s": time.perf_counter() - t0}
+
+
+def _contrast(runs, setup):
+    slope_m = runs["slope"][2]
+    cells_m, pres_m = runs["cells"][2], runs["pressure"][2]
+    fuel = [float(slope_m[f"mean hydrogen flow {w} [lpm]"][1]) for w in ("flat", "grade 1.7 %", "grade 2.6 %")]
+    k_power = {k: float(v) for k, v in zip(setup.cells, cells_m["mean stack power sweep [W]"], strict=True)}
+    i10, i35 = setup.pressures.index(1.0), setup.pressures.index(3.5)
+
+    def gain(key):
+        return 100 * (float(pres_m[key][i35]) / float(pres_m[key][i10]) - 1)
+
+    return {"pi_fuel_lpm": fuel, "k_power": k_power,
+            "force_max": float(cells_m["max propulsion force [N]"][setup.cells.index(40.0)]),
+            "pressure_gain": (gain("mean stack power sweep [W]"), gain("max speed [m/s]"),
+                              gain("final distance [m]"))}
+
+
+def _report(rows, ref, findings, paths, setup, quick) -> str:
+    lines = [f"# {TITLE}", ""]
+    if quick:
+        lines += [f"*Reduced run ({setup.duration:g} s, stages at {setup.stages[0]:g} / {setup.stages[1]:g} s, "
+                  "fewer designs): the numbers below are not the paper's scenario.*", ""]
+    lines += ["Parameter set `hung2020`: the paper's equations (1)-(21) completed by the reference "
+              "specification (every constant tagged P given / T typical / C calibrated / N numerical in "
+              "`params/hung2020.toml`). RK4 with h = 1 ms, controller and grade sampled every 10 ms. Stack "
+              "power, flows and stage speeds are means over the last 5 s of each stage ([110, 120) s for the "
+              "cell and pressure sweeps); forces and velocities are maxima; distances are final values.", "",
+              "## Published versus reproduced", "", markdown_table(rows)]
+    if ref:
+        lines += ["## Reference values of the specification (section 6)", "",
+                  "An independent implementation of the same model (RK4, 1 ms) against h2loop:", "",
+                  "| case | quantity | reference | h2loop | rel. error |", "|---|---|---|---|---|"]
+        lines += [f"| {c} | {q} | {r:.10g} | {h:.10g} | {e:.1e} |" for c, q, r, h, e in ref]
+        lines.append("")
+    lines += ["## Physical consistency of the published numbers", ""]
+    for f in findings:
+        lines += [f, ""]
+    lines += ["## Figures", ""]
+    for p in paths:
+        lines += [f"![{p.stem}]({p.name})", ""]
+    return "\n".join(lines)
