@@ -15,8 +15,9 @@ from .signal import AbstractSignal, Constant
 
 __all__ = ["Scenario", "SolverOptions", "SOLVERS"]
 
-SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5")
-"""Solver names: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff)."""
+SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock")
+"""Solver names: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff); adaptive
+linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured)."""
 
 
 @dataclasses.dataclass(frozen=True)

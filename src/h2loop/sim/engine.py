@@ -34,6 +34,10 @@ STATUS_MESSAGES = {
 def _advance(plant, plan: Plan):
     if plan.method == "rk4":
         return rk4_advance(plant, plan.steps_per_tick, unroll=min(plan.steps_per_tick, 10))
+    if plan.method == "rosenbrock":
+        from .block_rosenbrock import block_rosenbrock_advance
+
+        return block_rosenbrock_advance(plant, plan.rtol, plan.atol, plan.max_steps)
     from .adaptive import adaptive_advance  # diffrax is imported only when an adaptive solver is used
 
     return adaptive_advance(plant, plan.method, plan.rtol, plan.atol, plan.max_steps)

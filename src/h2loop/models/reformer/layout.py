@@ -1,0 +1,83 @@
+"""State layouts of the reformer (spec §7): which variables each node carries, node-major.
+
+Each stage holds an array ``X_s`` of shape (N, 8): the seven flows in the global order (EtOH, AcH, H2O, H2,
+CO, CO2, CH4) then T. Layout ``"360"`` stores all eight per node (15 × 8 × 3 = 360 states at N = 15); layout
+``"285"`` drops what is identically zero or passive in a stage: S1 keeps EtOH, AcH, H2O, H2, T (CO, CO2, CH4
+≡ 0); S2 keeps all eight; S3 keeps H2O, H2, CO, CO2, CH4, T, with EtOH and AcH passed at their S2-exit values
+to every S3 node and to the outlet ((5 + 8 + 6) × 15 = 285). Stage s, node k (1-based) starts at offset
+``Σ_{s'<s} N n_{s'} + (k − 1) n_s``.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+import numpy as np
+
+__all__ = ["LAYOUTS", "tracked", "pack", "unpack", "block_structure", "state_names"]
+
+LAYOUTS = ("285", "360")
+
+_TRACKED = {
+    "285": ((0, 1, 2, 3, 7), tuple(range(8)), (2, 3, 4, 5, 6, 7)),
+    "360": (tuple(range(8)),) * 3,
+}
+_VARS = ("F_EtOH", "F_AcH", "F_H2O", "F_H2", "F_CO", "F_CO2", "F_CH4", "T")
+
+
+def tracked(layout: str) -> tuple[tuple[int, ...], ...]:
+    """Per stage, the indices (into the 8 node variables) stored in the state vector."""
+    return _TRACKED[layout]
+
+
+def pack(X, layout: str):
+    """State vector from the three stage arrays ``X`` (shape (3, N, 8))."""
+    return jnp.concatenate([X[s][:, list(idx)].reshape(-1) for s, idx in enumerate(tracked(layout))])
+
+
+def unpack(x, layout: str, N: int):
+    """The three full stage arrays (shape (3, N, 8)) from a state vector (passthrough filled in, spec §7)."""
+    tr = tracked(layout)
+    out, off = [], 0
+    for s, idx in enumerate(tr):
+        n = len(idx)
+        part = x[off:off + N * n].reshape(N, n)
+        off += N * n
+        if n == 8:
+            full = part
+        else:
+            full = jnp.zeros((N, 8), dtype=x.dtype).at[:, list(idx)].set(part)
+            if s == 2:  # EtOH, AcH of S3 = the S2 exit, passed algebraically
+                full = full.at[:, 0:2].set(jnp.broadcast_to(out[1][-1, 0:2], (N, 2)))
+        out.append(full)
+    return jnp.stack(out)
+
+
+def block_structure(layout: str, N: int):
+    """Node blocks of the Jacobian: ``(sizes, far)``.
+
+    Block b (a node) depends on itself, on block b − 1 and on block ``far[b]`` (−1: none). In layout 285
+    every S3 node but the first also depends on the last S2 node (the EtOH/AcH passthrough).
+    """
+    tr = tracked(layout)
+    sizes = tuple(len(idx) for idx in tr for _ in range(N))
+    far = [-1] * (3 * N)
+    if layout == "285":
+        for k in range(1, N):
+            far[2 * N + k] = 2 * N - 1
+    return sizes, tuple(far)
+
+
+def state_names(layout: str, N: int):
+    """``(name, unit)`` of every state, e.g. ``("F_H2 S2 node 3", "mol/s")``."""
+    out = []
+    for s, idx in enumerate(tracked(layout)):
+        for k in range(N):
+            for i in idx:
+                out.append((f"{_VARS[i]} S{s + 1} node {k + 1}", "K" if i == 7 else "mol/s"))
+    return tuple(out)
+
+
+def offsets(layout: str, N: int) -> np.ndarray:
+    """Start index of every node block in the state vector."""
+    sizes, _ = block_structure(layout, N)
+    return np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)

@@ -1,0 +1,152 @@
+"""The three-stage low-temperature ethanol steam reformer as a method-of-lines plant (spec §2-§8).
+
+Feed → S1 (SnO2, furnace T_F1) → S2 (Co(Fe)/ZnO, T_F2) → S3 (shift, T_F3) → outlet. 1-D plug flow,
+pseudo-homogeneous, isobaric, ideal gas; each stage exchanges heat with its own furnace through the wall.
+``N`` nodes per stage with first-order backward differences (spec §7; the seed's 15 nodes per stage give 285
+states in layout ``"285"``, 360 in ``"360"``); the node balances are in :mod:`.balances`, the state layouts
+in :mod:`.layout`.
+
+Inputs (Table 2 of García et al. 2012 nominal in brackets): ``F_E`` ethanol feed [1.34e-3 mol/s], ``F_W``
+water feed [8.21e-3 mol/s], ``T_in`` feed gas temperature T_gas,e [648 K], ``T_F1``, ``T_F2``, ``T_F3`` furnace
+temperatures [648, 678, 613 K]. Boundary: stage-1 inlet ``F = (F_E, 0, F_W, 0, 0, 0, 0)``, ``T = T_in``;
+later stages start from the previous stage's last node.
+
+Outputs: the outlet flows ``F_H2``, ``F_CO`` (the controlled variables), ``F_CO2``, ``F_CH4``, ``F_H2O``,
+``F_EtOH``, ``F_AcH`` [mol/s], the outlet temperature ``T_out`` [K] and the H2 yield [mol H2 / mol EtOH].
+
+The plant exposes :meth:`ReformerPlant.block_structure` (node blocks of its nearly block lower-bidiagonal
+Jacobian) for the structure-exploiting stiff solver ``"rosenbrock"`` of :mod:`h2loop.sim`.
+"""
+
+from __future__ import annotations
+
+import equinox as eqx
+import jax.numpy as jnp
+import numpy as np
+
+from ...core.errors import ParameterError
+from ...core.plant import AbstractPlant
+from ...core.variable import variables
+from . import layout as lay
+from .balances import node_balances
+
+__all__ = ["ReformerPlant", "INPUTS", "OUTPUTS", "PARAM_KEYS"]
+
+INPUTS = variables(("F_E", "mol/s", "ethanol feed"), ("F_W", "mol/s", "water feed"),
+                   ("T_in", "K", "feed gas temperature T_gas,e"), ("T_F1", "K", "furnace temperature of S1"),
+                   ("T_F2", "K", "furnace temperature of S2"), ("T_F3", "K", "furnace temperature of S3"))
+OUTPUTS = variables(("F_H2", "mol/s", "outlet H2 flow"), ("F_CO", "mol/s", "outlet CO flow"),
+                    ("F_CO2", "mol/s"), ("F_CH4", "mol/s"), ("F_H2O", "mol/s"), ("F_EtOH", "mol/s"),
+                    ("F_AcH", "mol/s"), ("T_out", "K", "outlet temperature"),
+                    ("H2 yield", "-", "mol H2 per mol ethanol fed"))
+
+PARAM_KEYS = ("P", "R", "D", "L", "eps", "rho_b", "c_s", "f_solid", "U", "T_ref", "k_ref", "E", "u_nom")
+"""Keys of the parameter pytree: pressure [Pa], gas constant [J/mol/K], tube diameter [m], stage lengths (3,)
+[m], open fraction ε [-], monolith bulk density [kg/m³], solid heat capacity [J/kg/K], solid fraction of the
+heat capacity [-], wall heat-transfer coefficient [W/m²/K], Arrhenius centring [K], rate constants at T_ref
+(3 stages × 4 reactions), activation energies (3 × 4) [J/mol], nominal inputs (6,)."""
+
+
+class ReformerPlant(AbstractPlant):
+    """Three-stage ethanol steam reformer, ``N`` nodes per stage, states node-major (spec §7).
+
+    Parameters
+    ----------
+    params : dict
+        The numbers, keys :data:`PARAM_KEYS` (see :func:`h2loop.systems.reformer.plant_params` for the
+        ``garcia2012`` values).
+    nodes : int
+        Nodes per stage N (>= 2; 15 in the seed).
+    layout : {"285", "360"}
+        State layout (spec §7); both give identical steady states.
+    """
+
+    params: dict
+    nodes: int = eqx.field(static=True)
+    layout: str = eqx.field(static=True)
+    states: tuple = eqx.field(static=True)
+    inputs: tuple = eqx.field(static=True, default=INPUTS)
+    outputs: tuple = eqx.field(static=True, default=OUTPUTS)
+
+    def __init__(self, params, nodes=15, layout="285"):
+        if layout not in lay.LAYOUTS:
+            raise ParameterError("plant.layout", layout, "one of " + ", ".join(repr(x) for x in lay.LAYOUTS))
+        if isinstance(nodes, bool) or not isinstance(nodes, int) or not 2 <= nodes <= 1000:
+            raise ParameterError("plant.nodes", nodes, "an integer in [2, 1000]")
+        missing = set(PARAM_KEYS) - set(params)
+        if missing:
+            raise ParameterError("params", sorted(params), f"a dict with the keys {', '.join(PARAM_KEYS)}")
+        shapes = {"L": (3,), "k_ref": (3, 4), "E": (3, 4), "u_nom": (6,)}
+        p = {k: jnp.asarray(params[k], dtype=float) for k in PARAM_KEYS}
+        for k, shp in shapes.items():
+            if p[k].shape != shp:
+                raise ParameterError(f"params[{k!r}]", params[k], f"an array of shape {shp}")
+        self.params = p
+        self.nodes, self.layout = nodes, layout
+        self.states = variables(*lay.state_names(layout, nodes))
+
+    # -- dynamics -----------------------------------------------------------------------------------------
+    def stage_derivatives(self, X, u, p):
+        """Time derivatives of the full stage arrays ``X`` (3, N, 8) under inputs ``u`` (6,).
+
+        The 3N nodes form one chain (a stage's first node sees the previous stage's last node), so the
+        balances are evaluated for all nodes at once with per-node stage constants.
+        """
+        N = self.nodes
+        stage = np.repeat(np.arange(3), N)
+        Z = X.reshape(3 * N, 8)
+        F, T = Z[:, :7], Z[:, 7]
+        zero = 0.0 * u[0]
+        feed = jnp.stack([u[0], zero, u[1], zero, zero, zero, zero])
+        F_up = jnp.concatenate([feed[None, :], F[:-1]], axis=0)
+        T_up = jnp.concatenate([jnp.reshape(u[2], (1,)), T[:-1]])
+        dz = (p["L"] / N)[stage]
+        T_F = u[3:6][stage]
+        bF, bT, v, C = node_balances(F, T, F_up, T_up, dz, T_F, p["k_ref"][stage], p["E"][stage], p)
+        dZ = jnp.concatenate([v[:, None] * bF, (bT / C)[:, None]], axis=1)
+        return dZ.reshape(3, N, 8)
+
+    def f(self, t, x, u, p):
+        X = lay.unpack(x, self.layout, self.nodes)
+        return lay.pack(self.stage_derivatives(X, u, p), self.layout)
+
+    def g(self, t, x, u, p):
+        X = lay.unpack(x, self.layout, self.nodes)
+        o = X[2, -1]
+        return jnp.stack([o[3], o[4], o[5], o[6], o[2], o[0], o[1], o[7], o[3] / u[0]])
+
+    def initial_state(self, p):
+        """The steady state at the nominal inputs ``p["u_nom"]`` (node marching, :mod:`.steady_state`)."""
+        from .steady_state import steady_state
+
+        return steady_state(self, p["u_nom"], p)
+
+    # -- structure ----------------------------------------------------------------------------------------
+    def block_structure(self):
+        """``(sizes, far)``: node blocks of the Jacobian (see :func:`.layout.block_structure`).
+
+        The generic contract read by :mod:`h2loop.sim.block_rosenbrock`: the state splits into consecutive
+        blocks of the given sizes; block b depends only on itself, on block b − 1 and on block ``far[b]``
+        (an earlier block, or −1 for none).
+        """
+        return lay.block_structure(self.layout, self.nodes)
+
+    def state_scale(self, p):
+        """Typical magnitude of every state: flows the total nominal feed [mol/s], temperatures 1 K."""
+        is_T = jnp.asarray([v.unit == "K" for v in self.states])
+        return jnp.where(is_T, 1.0, p["u_nom"][0] + p["u_nom"][1])
+
+    def stage_arrays(self, x):
+        """The full (3, N, 8) stage arrays of a state vector (passthrough filled in)."""
+        return lay.unpack(x, self.layout, self.nodes)
+
+    def atoms(self, F):
+        """C, H, O atom flows [mol/s] of molar flows ``F`` (..., 7)."""
+        from .thermo import ATOMS
+
+        return F @ jnp.asarray(ATOMS).T
+
+    def __repr__(self):
+        return f"ReformerPlant(nodes={self.nodes}, layout={self.layout!r}, states={len(self.states)})"
+
+

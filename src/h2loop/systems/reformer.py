@@ -1,0 +1,147 @@
+"""The ethanol steam reformer under decentralised 2×2 PI (parameter set ``garcia2012``; García et al. 2012).
+
+``build(params)`` returns the 285-state plant (:class:`~h2loop.models.reformer.ReformerPlant`), started at
+its nominal steady state, with one of the five pairings of Table 1 (``controller.structure``):
+
+====  =============  =============
+ S    loop 1 → F_H2  loop 2 → F_CO
+====  =============  =============
+ 1    F_E            F_W
+ 2    F_E            T_F2
+ 3    F_W            T_F2
+ 4    T_in           T_F2
+ 5    T_F1           T_F2
+====  =============  =============
+
+PI gains ``controller.kp1/ki1/kp2/ki2`` (parallel form, absolute SI units, spec §15): Table 3's values of the
+chosen structure unless the keys are overridden. Actuator limits: flows within ``controller.flow_limits`` ×
+nominal, temperatures within nominal × (1 ∓ ``controller.temperature_band``) and
+``controller.temperature_limits``. Default signals: the published set-point scenario of the chosen structure
+(seed §4: e.g. structure 1, +10 % CO at 50 s and +10 % H2 at 400 s) and the non-manipulated inputs at
+their nominal values (a scenario file replaces any of them by name, e.g. a 2 % disturbance step).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..controllers.decentralized import DecentralizedPI, Loop
+from ..core.signal import Constant, Steps
+from ..models.reformer import ReformerPlant
+from ..models.reformer.reactor import INPUTS
+from .base import System
+
+__all__ = ["build", "plant_params", "make_plant", "make_controller", "gains", "limits", "STRUCTURES",
+           "SETPOINT_SCENARIOS", "REFERENCES", "nominal_outputs"]
+
+STRUCTURES = {1: ("F_E", "F_W"), 2: ("F_E", "T_F2"), 3: ("F_W", "T_F2"), 4: ("T_in", "T_F2"),
+              5: ("T_F1", "T_F2")}
+"""Table 1: the manipulated inputs of loop 1 (→ F_H2) and loop 2 (→ F_CO) of each structure."""
+
+REFERENCES = ("F_H2 setpoint", "F_CO setpoint")
+"""Names of the set-point signals of loop 1 and loop 2 [mol/s]."""
+
+SETPOINT_SCENARIOS = {
+    1: {"H2": (400.0, 0.10), "CO": (50.0, 0.10), "duration": 1000.0, "source": "Figs. 1-2"},
+    2: {"H2": (7200.0, 0.01), "CO": (500.0, 0.01), "duration": 12000.0, "source": "Fig. 3"},
+    3: {"H2": (4000.0, 0.05), "CO": (50.0, 0.10), "duration": 8000.0, "source": "Fig. 4"},
+    4: {"H2": (15000.0, 0.01), "CO": (400.0, 0.01), "duration": 25000.0, "source": "section 4, structure 4"},
+    5: {"H2": (12000.0, 0.01), "CO": (500.0, 0.01), "duration": 20000.0, "source": "section 4, structure 5"},
+}
+"""Published set-point changes per structure: (time [s], relative change) of each reference."""
+
+_INPUT_NAMES = tuple(v.name for v in INPUTS)
+
+
+def plant_params(params) -> dict:
+    """The plant's parameter pytree (SI units) from a ``garcia2012``-style parameter set."""
+    g = params.__getitem__
+    return {
+        "P": g("plant.pressure"), "R": g("plant.gas_constant"), "D": g("plant.tube_diameter"),
+        "L": np.asarray(g("plant.stage_length"), float), "eps": g("plant.open_fraction"),
+        "rho_b": g("plant.bulk_density"), "c_s": g("plant.solid_heat_capacity"),
+        "f_solid": g("plant.solid_fraction"), "U": g("plant.wall_heat_transfer"), "T_ref": g("plant.T_ref"),
+        "k_ref": np.asarray([g(f"plant.k_ref.S{s}") for s in (1, 2, 3)], float),
+        "E": np.asarray([g(f"plant.E.S{s}") for s in (1, 2, 3)], float),
+        "u_nom": np.asarray([g(f"plant.nominal.{n}") for n in _INPUT_NAMES], float),
+    }
+
+
+def make_plant(params) -> ReformerPlant:
+    """The plant with ``plant.nodes`` nodes per stage in ``plant.layout``."""
+    return ReformerPlant(plant_params(params), int(params["plant.nodes"]), str(params["plant.layout"]))
+
+
+def gains(params, structure: int | None = None) -> tuple[float, float, float, float]:
+    """``(kp1, ki1, kp2, ki2)``: the overridden ``controller.*`` keys, else Table 3's row of ``structure``."""
+    s = int(params["controller.structure"]) if structure is None else int(structure)
+    row = list(params["controller.table3"][s - 1])
+    keys = ("controller.kp1", "controller.ki1", "controller.kp2", "controller.ki2")
+    return tuple(float(params[k]) if params.parameter(k).tag == "user" else float(row[i])
+                 for i, k in enumerate(keys))
+
+
+def limits(params, name: str) -> tuple[float, float]:
+    """Actuator limits of input ``name`` (spec §15)."""
+    u0 = float(params[f"plant.nominal.{name}"])
+    if name in ("F_E", "F_W"):
+        lo, hi = params["controller.flow_limits"]
+        return lo * u0, hi * u0
+    band = params["controller.temperature_band"]
+    tlo, thi = params["controller.temperature_limits"]
+    return max(u0 * (1 - band), tlo), min(u0 * (1 + band), thi)
+
+
+def make_controller(params, structure: int | None = None, gain_values=None) -> DecentralizedPI:
+    """The decentralised PI of ``structure`` (default ``controller.structure``) with ``gain_values``
+    ``(kp1, ki1, kp2, ki2)`` (default :func:`gains`)."""
+    s = int(params["controller.structure"]) if structure is None else int(structure)
+    kp1, ki1, kp2, ki2 = gains(params, s) if gain_values is None else gain_values
+    units = {v.name: v for v in INPUTS}
+    loops = []
+    for (name, meas, ref, kp, ki) in ((STRUCTURES[s][0], "F_H2", REFERENCES[0], kp1, ki1),
+                                      (STRUCTURES[s][1], "F_CO", REFERENCES[1], kp2, ki2)):
+        lo, hi = limits(params, name)
+        loops.append(Loop(meas, ref, units[name], float(kp), float(ki),
+                          float(params[f"plant.nominal.{name}"]), lo, hi))
+    return DecentralizedPI(loops, float(params["controller.sample_time"]))
+
+
+def nominal_outputs(plant) -> tuple[float, float]:
+    """``(F_H2, F_CO)`` of the plant's nominal steady state [mol/s]."""
+    p = plant.params
+    y = plant.g(0.0, plant.initial_state(p), p["u_nom"], p)
+    return float(y[0]), float(y[1])
+
+
+def setpoint_signals(y0, structure: int, scale: float = 1.0) -> dict:
+    """The published set-point steps of ``structure`` about the nominal outputs ``y0`` (changes × scale)."""
+    sc = SETPOINT_SCENARIOS[structure]
+    out = {}
+    for ref, key, y in zip(REFERENCES, ("H2", "CO"), y0, strict=True):
+        t, d = sc[key]
+        out[ref] = Steps([0.0, t], [y, y * (1 + scale * d)])
+    return out
+
+
+def build(params) -> System:
+    """Plant at its steady state, the pairing ``controller.structure`` and its published scenario."""
+    plant = make_plant(params)
+    s = int(params["controller.structure"])
+    ctrl = make_controller(params, s)
+    y0 = nominal_outputs(plant)
+    signals = setpoint_signals(y0, s)
+    for name in _INPUT_NAMES:
+        if name not in STRUCTURES[s]:
+            signals[name] = Constant(float(params[f"plant.nominal.{name}"]))
+    overview = ("F_H2 [mol/s]", "F_H2 setpoint [-]", "F_CO [mol/s]", "F_CO setpoint [-]") + tuple(
+        f"{n} [{'mol/s' if n.startswith('F') else 'K'}]" for n in STRUCTURES[s])
+    return System(plant, (ctrl,), signals, overview=overview, summarize=_summary)
+
+
+def _summary(traj) -> dict:
+    out = {}
+    for name in ("F_H2", "F_CO"):
+        y = np.asarray(traj[f"{name} [mol/s]"])
+        out[f"final {name} [mol/s]"] = float(y[-1])
+    return out
