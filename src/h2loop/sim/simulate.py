@@ -137,7 +137,12 @@ def stack(trees):
     trees = list(trees)
     if not trees:
         raise H2loopError("stack() needs at least one parameter set")
-    return jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x, dtype=float) for x in xs]), *trees)
+    def stack_leaf(*xs):
+        first = np.asarray(xs[0])
+        dtype = bool if first.dtype == np.bool_ else float
+        return jnp.asarray(np.stack([np.asarray(x, dtype=dtype) for x in xs]))
+
+    return jax.tree_util.tree_map(stack_leaf, *trees)
 
 
 def status_message(code: int) -> str:

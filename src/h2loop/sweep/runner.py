@@ -40,10 +40,19 @@ def _params_of(system):
     return system.plant.params, tuple(c.params for c in system.controllers)
 
 
+def _skeleton(system):
+    """Plant and controllers without their numbers: what must not change between designs of one batch."""
+    def strip(m):
+        return eqx.tree_at(lambda x: x.params, m, None, is_leaf=lambda x: x is None)
+
+    mods = (strip(system.plant), tuple(strip(c) for c in system.controllers))
+    return eqx.partition(mods, eqx.is_array)[1]
+
+
 def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
     """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design."""
     ref_system, scenario = prepare(spec.base) if ref is None else ref
-    ref_static = eqx.partition((ref_system.plant, ref_system.controllers), eqx.is_array)[1]
+    ref_static = _skeleton(ref_system)
     ref_tree = jax.tree_util.tree_structure(_params_of(ref_system))
     rows, valid, trees = [], [], []
     for design in chunk:
@@ -51,7 +60,7 @@ def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
         try:
             system, _ = prepare(spec.base, spec.base.params.with_overrides(design))
             tree = _params_of(system)
-            static = eqx.partition((system.plant, system.controllers), eqx.is_array)[1]
+            static = _skeleton(system)
             if jax.tree_util.tree_structure(tree) != ref_tree or not eqx.tree_equal(static, ref_static):
                 raise H2loopError("this design changes the structure of the system (not only numbers); "
                                   "sweep it in separate sweeps")

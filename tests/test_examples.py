@@ -1,0 +1,27 @@
+"""Every script in examples/ runs to completion (PyBaMM runs its examples in its tests too).
+
+Oracle: the facts each example prints, checked against the reference spec where it states them (the stack's
+open-circuit voltage and 48 % nominal point), and its exit status.
+"""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+# shorter horizons where an example takes a duration argument (the full ones run by hand)
+ARGS = {"sweep_1000_designs.py": ["5"]}
+EXPECT = {"polarization_curve.py": ["OCV 0.983 V/cell", "efficiency 48.0 %"],
+          "sweep_1000_designs.py": ["1000 designs: 1000 computed"]}
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_runs(path, tmp_path):
+    r = subprocess.run([sys.executable, str(path), str(tmp_path), *ARGS.get(path.name, [])],
+                       capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert r.returncode == 0, r.stderr[-3000:]
+    for text in EXPECT.get(path.name, []):
+        assert text in r.stdout, r.stdout
