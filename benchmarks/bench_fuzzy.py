@@ -4,7 +4,8 @@ Workloads:
 
 1. the 25-rule Kp scheduler (``params/maghfiroh2020_kp.fis``) with the 1001-sample centroid, batched over
    2^20 random inputs: h2loop's exact prefix-sum path, its dense (batch × samples) path, and scikit-fuzzy's
-   functions (baseline: memberships, fmin/fmax, defuzz point by point; a few hundred evaluations, same process);
+   functions (baseline: memberships, fmin/fmax, defuzz point by point; a few hundred evaluations, same
+   process);
 2. 10,648 fuzzy-PID designs (kp_max × e_scale × p_scale, 22³) through the 60 s speed-variation test with
    ``sim.batch`` (one vmapped run; compile time measured apart).
 
@@ -55,7 +56,7 @@ def _skfuzzy_eval(fis, e, p):
     ue, up, uk = (np.linspace(v.lo, v.hi, 1001) for v in (*fis.inputs, fis.output))
     me, mp, mk = mfs(fis.inputs[0], ue), mfs(fis.inputs[1], up), mfs(fis.output, uk)
     out = []
-    for a, b in zip(e, p):
+    for a, b in zip(e, p, strict=False):
         de = [fuzz.interp_membership(ue, m, a) for m in me]
         dp = [fuzz.interp_membership(up, m, b) for m in mp]
         agg = np.zeros_like(uk)

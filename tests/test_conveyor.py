@@ -12,8 +12,13 @@ import pytest
 from h2loop import params
 from h2loop.core import Constant, Scenario, SolverOptions
 from h2loop.core.errors import ParameterError
-from h2loop.models.conveyor import (IDENTIFIED_A, RPM_PER_RAD_S, ConveyorPlant, identified_step,
-                                    motor_constants)
+from h2loop.models.conveyor import (
+    IDENTIFIED_A,
+    RPM_PER_RAD_S,
+    ConveyorPlant,
+    identified_step,
+    motor_constants,
+)
 from h2loop.sim import simulate
 from h2loop.systems.conveyor import REFERENCE, build, controller_from, plant_from
 
@@ -27,7 +32,8 @@ def plant():
 
 
 def test_identified_model_discrete_reading():
-    """Oracle: eq. (1) in discrete time, DC gain 1/(1 - 0.9 - 0.04) = 16.67 rpm/V; continuous reading unstable."""
+    """Oracle: eq. (1) in discrete time, DC gain 1/(1 - 0.9 - 0.04) = 16.67 rpm/V; continuous reading
+    unstable."""
     z = np.sort(np.linalg.eigvals(IDENTIFIED_A))
     np.testing.assert_allclose(z, [-0.0424428900898052, 0.9424428900898052], atol=1e-15)
     assert identified_step(12.0, 2000)[-1] == pytest.approx(200.0, rel=1e-9)
@@ -50,7 +56,8 @@ def test_plant_keeps_dc_gain_and_dominant_pole(plant):
 
 
 def test_constant_voltage_analytic_energy(plant):
-    """Oracle: ω(t) = ω∞(1 - e^{-t/τ}), i = (u - kω)/R, E = (u/R)(uT - kω∞(T - τ(1 - e^{-T/τ}))) (rel 1e-9)."""
+    """Oracle: ω(t) = ω∞(1 - e^{-t/τ}), i = (u - kω)/R, E = (u/R)(uT - kω∞(T - τ(1 - e^{-T/τ}))) (rel
+    1e-9)."""
     p = {k: float(v) for k, v in plant.params.items()}
     u, T = 9.0, 30.0
     c = p["k"] ** 2 / p["R"] + p["b"]
@@ -107,6 +114,7 @@ def test_lqr_loop_reaches_set_point():
     is reached without integral action (to 1e-6 rpm)."""
     s = build(PS.with_overrides({"controller.type": "lqr"}))
     assert float(s.controllers[0].params["nr"]) == pytest.approx(2.17, rel=1e-12)
-    traj = simulate(s.plant, s.controllers, Scenario(80.0, {REFERENCE: Constant(100.0), "load mass": Constant(0.0)},
-                                                     solver=SolverOptions("rk4", step=0.25)))
+    sc = Scenario(80.0, {REFERENCE: Constant(100.0), "load mass": Constant(0.0)},
+                  solver=SolverOptions("rk4", step=0.25))
+    traj = simulate(s.plant, s.controllers, sc)
     assert traj["speed [rpm]"][-1] == pytest.approx(100.0, abs=1e-6)

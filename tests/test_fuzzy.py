@@ -1,6 +1,7 @@
 """The Mamdani engine, its membership functions and .fis I/O.
 
-Oracles: scikit-fuzzy (membership functions, rule evaluation with np.fmin/np.fmax, ``defuzz`` centroid / mom) on
+Oracles: scikit-fuzzy (membership functions, rule evaluation with np.fmin/np.fmax, ``defuzz`` centroid / mom)
+on
 random rule bases with the same output sampling; an independent scalar implementation of the reference
 specification of the Kp scheduler (plain Python sums over x_k = k/1000, breakpoints m/6.0) at the breakpoint
 lattice, the midpoints and random points; the Ruspini property of the specified partitions.
@@ -20,7 +21,7 @@ from h2loop.params import path as param_path
 fuzz = pytest.importorskip("skfuzzy")
 
 
-# ---------------------------------------------------------------- the spec's system, written out independently
+# ---------------------------------------------------------------- the spec's system, written out independent
 def _ref_trap(x, a, b, c, d):
     up = 1.0 if x >= b else 0.0 if x <= a else (x - a) / (b - a)
     down = 1.0 if x <= c else 0.0 if x >= d else (d - x) / (d - c)
@@ -34,8 +35,9 @@ def _ref_terms(lo, hi):
             (u[3], u[4], u[4], u[5]), (u[4], u[5], inf, inf)]
 
 
-_REF_RULES = [["VSM", "VSM", "MDM", "B", "VB"], ["SM", "SM", "MDM", "B", "B"], ["VSM", "SM", "MDM", "SM", "VB"],
-              ["SM", "SM", "MDM", "SM", "SM"], ["VSM", "SM", "MDM", "SM", "VSM"]]
+_REF_RULES = [["VSM", "VSM", "MDM", "B", "VB"], ["SM", "SM", "MDM", "B", "B"],
+              ["VSM", "SM", "MDM", "SM", "VB"], ["SM", "SM", "MDM", "SM", "SM"],
+              ["VSM", "SM", "MDM", "SM", "VSM"]]
 _KP = ["VSM", "SM", "MDM", "B", "VB"]
 
 
@@ -78,7 +80,8 @@ def test_shipped_fis_matches_spec_reference(spec_fis):
     got = np.asarray(jax.jit(spec_fis)(pts[:, 0], pts[:, 1]))
     ref = np.array([_reference_kp(e, p) for e, p in pts])
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12)
-    assert ref.min() == pytest.approx(0.12937067, abs=1e-8) and ref.max() == pytest.approx(0.87062933, abs=1e-8)
+    assert ref.min() == pytest.approx(0.12937067, abs=1e-8)
+    assert ref.max() == pytest.approx(0.87062933, abs=1e-8)
 
 
 def test_shipped_fis_is_the_builder_and_round_trips(spec_fis, tmp_path):
@@ -186,7 +189,8 @@ def _sk_eval(fis, xs):
 
 @pytest.mark.parametrize("seed", range(8))
 def test_random_rule_bases_match_scikit_fuzzy(seed):
-    """Oracle: scikit-fuzzy membership functions, fmin/fmax inference and defuzz on the same 201 samples (1e-9)."""
+    """Oracle: scikit-fuzzy membership functions, fmin/fmax inference and defuzz on the same 201 samples
+    (1e-9)."""
     rng = np.random.default_rng(seed)
     and_m, imp_m = ["min", "prod"][seed % 2], ["min", "prod"][(seed // 2) % 2]
     fis = _random_fis(rng, and_m, imp_m, ["centroid", "mom"][(seed // 4) % 2])
@@ -223,7 +227,8 @@ def test_bisector_within_one_sample_of_scikit_fuzzy(spec_fis):
 
 
 def test_fast_centroid_equals_dense_sums(spec_fis):
-    """Oracle: the dense plain-sum evaluation of eq. (1) (the definition); the prefix-sum path agrees to 1e-13,
+    """Oracle: the dense plain-sum evaluation of eq. (1) (the definition); the prefix-sum path agrees to
+    1e-13,
     also for a random chain partition of trapezoids and off-universe inputs."""
     assert spec_fis.chain() is not None
     rng = np.random.default_rng(3)

@@ -47,8 +47,9 @@ def test_gain_is_the_fis_at_scaled_inputs(systems):
     p = c.params
     e, pw = np.array([-30.0, 5.0, 60.0]), np.array([10.0, 40.0, 90.0])
     kn = np.asarray(kp_scheduler().evaluate(error=e / float(p["e_scale"]), power=pw / float(p["p_scale"])))
-    np.testing.assert_allclose(np.asarray(c.gain(jnp.asarray(e), jnp.asarray(pw), p)),
-                               float(p["kp_min"]) + (float(p["kp_max"]) - float(p["kp_min"])) * kn, atol=1e-15)
+    lo, hi = float(p["kp_min"]), float(p["kp_max"])
+    np.testing.assert_allclose(np.asarray(c.gain(jnp.asarray(e), jnp.asarray(pw), p)), lo + (hi - lo) * kn,
+                               atol=1e-15)
 
 
 def test_batch_of_designs_equals_single_runs(systems):

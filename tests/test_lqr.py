@@ -53,7 +53,8 @@ def test_dlqr_matches_python_control(seed):
 @pytest.mark.parametrize("a,b,q,r", [(0.0, 1.0, 4.0, 1.0), (0.0, 1.0, 2.0, 3.0), (-1.5, 2.0, 1.0, 0.5),
                                      (0.7, 0.3, 5.0, 2.0)])
 def test_scalar_lqr_analytic(a, b, q, r):
-    """Oracle: scalar CARE 2aS - b²S²/r + q = 0, S = r(a + sqrt(a² + b²q/r))/b² (S = sqrt(qr) for a=0, b=1)."""
+    """Oracle: scalar CARE 2aS - b²S²/r + q = 0, S = r(a + sqrt(a² + b²q/r))/b² (S = sqrt(qr) for a=0,
+    b=1)."""
     K, S, E = lqr([[a]], [[b]], [[q]], [[r]])
     S_exact = r * (a + np.sqrt(a * a + b * b * q / r)) / (b * b)
     assert S[0, 0] == pytest.approx(S_exact, rel=1e-12)

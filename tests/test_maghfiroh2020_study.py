@@ -24,7 +24,8 @@ def result(tmp_path_factory):
 
 
 def test_outputs_written(result):
-    """Oracle: the study contract (comparison.csv with the shared columns, report.md, Figures 5-7 + Pareto)."""
+    """Oracle: the study contract (comparison.csv with the shared columns, report.md, Figures 5-7 +
+    Pareto)."""
     d, r, steps = result
     names = sorted(p.name for p in d.iterdir())
     for f in ("comparison.csv", "report.md", "fig5_noload.png", "fig6_loaded.png", "fig7_speed_variation.png",

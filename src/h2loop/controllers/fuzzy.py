@@ -1,6 +1,7 @@
 """A Mamdani fuzzy inference system, vectorised with ``jax.numpy`` (works under ``jit`` and ``vmap``).
 
-For inputs ``x_i`` with term memberships ``mu_ij``, rule ``r`` ("IF x1 IS A AND x2 IS B THEN y IS C") fires with
+For inputs ``x_i`` with term memberships ``mu_ij``, rule ``r`` ("IF x1 IS A AND x2 IS B THEN y IS C") fires
+with
 
     w_r = weight_r · AND_i mu_{i, A_ri}(x_i)          AND = min | prod;  OR = max | probor
 
@@ -95,7 +96,8 @@ def parse_rule(text: str, inputs, output) -> tuple[tuple[int, ...], int, float, 
     """
     m = _RULE.match(text)
     if not m:
-        raise ParameterError("rule", text, "'IF <var> IS <term> [AND|OR ...] THEN <output> IS <term> [WITH w]'")
+        raise ParameterError("rule", text,
+                             "'IF <var> IS <term> [AND|OR ...] THEN <output> IS <term> [WITH w]'")
     ante = m.group("ante")
     has_and = re.search(r"\s+AND\s+", ante, re.IGNORECASE)
     has_or = re.search(r"\s+OR\s+", ante, re.IGNORECASE)
@@ -184,7 +186,8 @@ class MamdaniFIS(eqx.Module):
             ante, cons = tuple(int(i) for i in r[0]), int(r[1])
             w = float(r[2]) if len(r) > 2 else 1.0
             conn = r[3] if len(r) > 3 else "and"
-            if len(ante) != len(self.inputs) or any(abs(i) > len(v.terms) for i, v in zip(ante, self.inputs)):
+            if len(ante) != len(self.inputs) or any(abs(i) > len(v.terms)
+                                                    for i, v in zip(ante, self.inputs, strict=False)):
                 raise ParameterError("rule", list(r), f"{len(self.inputs)} term indices within the terms")
             if not 1 <= cons <= len(self.output.terms):
                 raise ParameterError("rule consequent", cons, f"[1, {len(self.output.terms)}]")
@@ -223,7 +226,7 @@ class MamdaniFIS(eqx.Module):
         ws = []
         for ante, _, w, conn in self.rules:
             parts = []
-            for mu, i in zip(mus, ante):
+            for mu, i in zip(mus, ante, strict=False):
                 if i == 0:
                     continue
                 m = mu[..., abs(i) - 1]
@@ -323,8 +326,9 @@ class MamdaniFIS(eqx.Module):
         out = []
         for ante, cons, w, conn in self.rules:
             parts = [f"{v.name} IS {'NOT ' if i < 0 else ''}{v.terms[abs(i) - 1][0]}"
-                     for v, i in zip(self.inputs, ante) if i != 0]
-            s = f"IF {f' {conn.upper()} '.join(parts)} THEN {self.output.name} IS {self.output.terms[cons - 1][0]}"
+                     for v, i in zip(self.inputs, ante, strict=False) if i != 0]
+            then = f"{self.output.name} IS {self.output.terms[cons - 1][0]}"
+            s = f"IF {f' {conn.upper()} '.join(parts)} THEN {then}"
             out.append(s + ("" if w == 1.0 else f" WITH {w:g}"))
         return out
 

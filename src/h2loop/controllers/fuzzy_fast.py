@@ -1,14 +1,16 @@
 """Exact fast centroid of ``A_k = max_c min(W_c, mu_c(y_k))`` for output terms that form a chain.
 
 When the output terms, in order, overlap only pairwise and monotonically, i.e. between the first non-zero
-sample ``F_c`` of term c and ``F_{c+1}`` only terms c-1 and c are non-zero, with ``mu_{c-1}`` non-increasing and
+sample ``F_c`` of term c and ``F_{c+1}`` only terms c-1 and c are non-zero, with ``mu_{c-1}`` non-increasing
+and
 ``mu_c`` non-decreasing there (every Ruspini partition of triangles, trapezoids and shoulders; before ``F_1``
 only the first term, after the last sample of term C-2 only the last), the sample sums
 ``Σ A_k`` and ``Σ y_k A_k`` follow from prefix sums of the tables and a few threshold indices:
 
 - on a segment, ``f1 = min(W_a, mu_a)`` is non-increasing and ``f2 = min(W_b, mu_b)`` non-decreasing, so
   ``{f2 >= f1}`` is a suffix starting at ``k* = min(iB, kx)`` if ``W_b >= W_a`` else ``max(iA, min(kx, iB))``,
-  with ``iB`` the first ``mu_b >= W_a``, ``iA`` the first ``mu_a <= W_b`` and ``kx`` the first ``mu_b >= mu_a``;
+  with ``iB`` the first ``mu_b >= W_a``, ``iA`` the first ``mu_a <= W_b`` and ``kx`` the first ``mu_b >=
+  mu_a``;
 - ``Σ f1`` over ``[s, k*)`` is ``W_a`` times the samples where ``mu_a >= W_a`` plus the prefix sum of ``mu_a``
   over the rest (likewise ``f2``).
 
@@ -34,7 +36,7 @@ def chain_plan(table: np.ndarray):
         return None
     first = [int(z[0]) for z in nz]
     bounds = [0] + first[1:] + [int(nz[C - 2][-1]) + 1, n]
-    if any(b < a for a, b in zip(bounds, bounds[1:])):
+    if any(b < a for a, b in zip(bounds, bounds[1:], strict=False)):
         return None
     segs = []
     for j in range(C + 1):

@@ -25,7 +25,7 @@ _DEFUZZ = {"centroid": "centroid", "bisector": "bisector", "mom": "mom"}
 
 
 def _num(v: float) -> str:
-    return "%.17g" % v
+    return f"{v:.17g}"
 
 
 def _unquote(s: str) -> str:
@@ -115,7 +115,8 @@ def format_fis(fis) -> str:
              f"AndMethod='{fis.and_method}'", f"OrMethod='{fis.or_method}'", f"ImpMethod='{fis.imp_method}'",
              f"AggMethod='{fis.agg_method}'", f"DefuzzMethod='{fis.defuzz}'", ""]
     for head, v in [(f"Input{i + 1}", v) for i, v in enumerate(fis.inputs)] + [("Output1", fis.output)]:
-        lines += [f"[{head}]", f"Name='{v.name}'", f"Range=[{_num(v.lo)} {_num(v.hi)}]", f"NumMFs={len(v.terms)}"]
+        lines += [f"[{head}]", f"Name='{v.name}'", f"Range=[{_num(v.lo)} {_num(v.hi)}]",
+                  f"NumMFs={len(v.terms)}"]
         for j, (tname, kind, params) in enumerate(v.terms, start=1):
             lines.append(f"MF{j}='{tname}':'{kind}',[{' '.join(_num(p) for p in params)}]")
         lines.append("")

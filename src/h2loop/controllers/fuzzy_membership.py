@@ -43,7 +43,8 @@ def check_mf(kind: str, params, where: str = "membership function") -> tuple[flo
         raise ParameterError(f"{where} parameters", list(params), "finite numbers")
     if kind == "gaussmf" and not ps[0] > 0:
         raise ParameterError(f"{where} sigma", ps[0], "(0, inf)")
-    if kind in ("trimf", "trapmf", "linzmf", "linsmf") and any(b < a for a, b in zip(ps, ps[1:])):
+    ordered = all(a <= b for a, b in zip(ps, ps[1:], strict=False))
+    if kind in ("trimf", "trapmf", "linzmf", "linsmf") and not ordered:
         raise ParameterError(f"{where} parameters", list(ps), "non-decreasing breakpoints")
     return ps
 

@@ -9,7 +9,8 @@ inputs the normalised error and the normalised electrical power and output the n
 Error plays the role of LQR's Q and power that of R (the paper's "like optimal control"). ``p_el`` is the
 measured electrical power (measured, as every measurement, with the input held from the previous tick).
 The FIS defaults to the specified 25-rule system (:func:`kp_scheduler`, shipped as
-``params/maghfiroh2020_kp.fis``): error terms NB..PB on [-1, 1], power VMN..VMX and gain VSM..VB on [0, 1], six
+``params/maghfiroh2020_kp.fis``): error terms NB..PB on [-1, 1], power VMN..VMX and gain VSM..VB on [0, 1],
+six
 equal segments with breakpoints ``m / 6.0``, open shoulders, min/max, 1001-sample centroid.
 
 Scaling of seed 001's system (``params/maghfiroh2020.toml``): ``e_scale = 50 rpm``, ``p_scale = 132 W``

@@ -4,7 +4,8 @@ Continuous time (python-control ``lqr``): minimise ``J = ∫ (xᵀQx + uᵀRu + 
 ``S`` solves the algebraic Riccati equation ``AᵀS + SA - (SB + N) R⁻¹ (BᵀS + Nᵀ) + Q = 0`` and
 ``K = R⁻¹ (BᵀS + Nᵀ)``; ``E`` are the closed-loop eigenvalues of ``A - BK``.
 
-Discrete time (python-control ``dlqr``): ``J = Σ (x_kᵀQx_k + u_kᵀRu_k + 2x_kᵀNu_k)`` for ``x_{k+1} = Ax_k + Bu_k``;
+Discrete time (python-control ``dlqr``): ``J = Σ (x_kᵀQx_k + u_kᵀRu_k + 2x_kᵀNu_k)`` for ``x_{k+1} = Ax_k +
+Bu_k``;
 ``S = AᵀSA - (AᵀSB + N)(BᵀSB + R)⁻¹(BᵀSA + Nᵀ) + Q`` and ``K = (BᵀSB + R)⁻¹ (BᵀSA + Nᵀ)``.
 
 Both solve the Riccati equation with :func:`scipy.linalg.solve_continuous_are` / ``solve_discrete_are``
@@ -141,7 +142,8 @@ def inverse_lqr_siso(A, B, K, omegas=None, discrete=False):
 class LQRTracking(AbstractController):
     """Sampled LQR state feedback with reference tracking (feed-forward or integral action), output limits.
 
-    ``u_k = clip(N_r r_k - K x_k + k_i z_k, u_min, u_max)`` with ``z_{k+1} = z_k + Ts (r_k - y_k)`` (frozen while
+    ``u_k = clip(N_r r_k - K x_k + k_i z_k, u_min, u_max)`` with ``z_{k+1} = z_k + Ts (r_k - y_k)`` (frozen
+    while
     the output is limited in the winding direction). ``k_i = 0`` gives pure feed-forward tracking.
 
     Parameters
@@ -196,7 +198,8 @@ class LQRTracking(AbstractController):
 
     def step(self, t, y, r, state, p):
         prev_names = self._prev_names()
-        now = jnp.stack([jnp.asarray(y[n], dtype=float) for n in prev_names]) if prev_names else jnp.zeros((0,))
+        now = jnp.stack([jnp.asarray(y[n], dtype=float) for n in prev_names]) if prev_names \
+            else jnp.zeros((0,))
         prev = jnp.where(state["started"], state["prev"], now)
         j = {n: i for i, n in enumerate(prev_names)}
         x = jnp.stack([prev[j[n[:-5]]] if n.endswith("@prev") else y[n] for n in self.state_names])

@@ -1,4 +1,5 @@
-"""Mini conveyor driven by a 12 V, 5.5 A DC motor: seed 001's identified model and its electro-mechanical plant.
+"""Mini conveyor driven by a 12 V, 5.5 A DC motor: seed 001's identified model and its electro-mechanical
+plant.
 
 Seed 001 (Maghfiroh et al. 2020, "Hybrid fuzzy-PID like optimal control to reduce energy consumption", eq. 1)
 identifies, from voltage-to-speed data with MATLAB's System Identification Toolbox,
@@ -6,9 +7,11 @@ identifies, from voltage-to-speed data with MATLAB's System Identification Toolb
     x⁺ = [[0.9, 0.04], [1, 0]] x + [1, 0]ᵀ u,     y = [1, 0] x        (y: speed [rpm], u: voltage [V])
 
 **Interpretation.** Read as continuous time the eigenvalues are 0.9424 and -0.0424: unstable, and the DC gain
-``-C A⁻¹ B = 0`` (the realisation has a zero at s = 0), so no voltage would hold any speed. Read as discrete time
+``-C A⁻¹ B = 0`` (the realisation has a zero at s = 0), so no voltage would hold any speed. Read as discrete
+time
 (``x_{k+1} = A x_k + B u_k``) it is stable, ``G(z) = z / (z² - 0.9 z - 0.04)``, with DC gain
-``1 / (1 - 0.9 - 0.04) = 16.67 rpm/V``: 12 V gives exactly 200 rpm, the paper's high set point. The second state
+``1 / (1 - 0.9 - 0.04) = 16.67 rpm/V``: 12 V gives exactly 200 rpm, the paper's high set point. The second
+state
 is the previous speed (``x2_{k+1} = x1_k``), an ARX model ``y_{k+1} = 0.9 y_k + 0.04 y_{k-1} + u_k``.
 
 **Sample time.** At 200 rpm the steady input is the 12 V limit, so every controller saturates and the speed
@@ -19,7 +22,8 @@ times (PID 30 s, fuzzy-PID 34 s) therefore give ``Ts ≈ 30/67 = 0.45 s`` to ``0
 squares fit of the PID and 100 rpm LQR settling times puts Ts in [0.475, 0.5] s; h2loop takes **Ts = 0.5 s**.
 
 **Plant used in simulation.** A 2-state discrete map with det A = -0.04 < 0 reverses orientation, so it is
-the sampling of no 2-state continuous flow (the pole at -0.0424 has no real continuous counterpart). It carries
+the sampling of no 2-state continuous flow (the pole at -0.0424 has no real continuous counterpart). It
+carries
 4.3 % of the response and decays within one sample. The engine needs continuous dynamics and energy needs
 current, so the simulated plant is a DC motor (armature resistance ``R``, torque/back-EMF constant ``k``, all
 referred to the conveyor shaft, armature inductance neglected: L/R ≪ Ts) whose ZOH sampling keeps eq. (1)'s
@@ -31,7 +35,8 @@ DC gain and dominant pole exactly:
 
 with ``k / (R b + k²) = 200 rpm / 12 V`` and ``J R / (R b + k²) = -Ts / ln(0.94244) = 8.43 s``. Assumptions
 (stated in ``params/maghfiroh2020.toml``): 5.5 A is the stall current at 12 V (``R = 12/5.5 Ω``); the
-no-load current at 200 rpm is 3.14 A (the mean power that makes Table 1's PID energy at 200 rpm, 2264 J, over a
+no-load current at 200 rpm is 3.14 A (the mean power that makes Table 1's PID energy at 200 rpm, 2264 J, over
+a
 60 s test), which fixes ``k``; the staged loads (2, 2.75, 3 kg total on the belt) add belt friction
 ``μ m g r`` (μ = 0.1, drum radius r = 0.025 m) and inertia ``m r²``. Electrical power ``u i`` is negative when
 the motor regenerates (u below the back-EMF).
@@ -60,7 +65,8 @@ G_STD = 9.80665
 
 
 def identified_step(u, n) -> np.ndarray:
-    """Speed samples [rpm] of eq. (1) read in discrete time, from rest, under inputs ``u`` (scalar or n values)."""
+    """Speed samples [rpm] of eq. (1) read in discrete time, from rest, under inputs ``u`` (scalar or n
+    values)."""
     u = np.broadcast_to(np.asarray(u, dtype=float), (n,))
     x = np.zeros(2)
     ys = []
@@ -73,7 +79,8 @@ def identified_step(u, n) -> np.ndarray:
 def motor_constants(dc_gain_rpm_per_v, time_constant, stall_current, voltage, no_load_current):
     """``(R, k, b, J)`` of the shaft-referred motor with the given steady gain, time constant and currents.
 
-    ``R = V / I_stall``; ``k`` from ``I_nl = (V - k ω_nl) / R`` at ``ω_nl = G V``; ``b`` from ``G = k/(R b + k²)``;
+    ``R = V / I_stall``; ``k`` from ``I_nl = (V - k ω_nl) / R`` at ``ω_nl = G V``; ``b`` from ``G = k/(R b +
+    k²)``;
     ``J`` from ``τ = J R / (R b + k²)``.
     """
     G = dc_gain_rpm_per_v / RPM_PER_RAD_S

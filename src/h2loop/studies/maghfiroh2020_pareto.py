@@ -1,9 +1,11 @@
-"""Beyond seed 001: the ISE-versus-energy trade-off of the three controller families on the speed-variation test.
+"""Beyond seed 001: the ISE-versus-energy trade-off of the three controller families on the speed-variation
+test.
 
 Designs (each one vmapped batch through :func:`h2loop.sim.batch`):
 
 - PID (parallel): a grid over ``Kp × Ki`` at the published ``Kd``;
-- LQR: ``dlqr`` of eq. (1) with ``Q = diag(q1, q2)``, ``R = 1`` over a log grid, feed-forward ``N_r`` of eq. (1);
+- LQR: ``dlqr`` of eq. (1) with ``Q = diag(q1, q2)``, ``R = 1`` over a log grid, feed-forward ``N_r`` of eq.
+(1);
 - fuzzy-PID: the shipped FIS with a grid over its scalings ``kp_max × e_scale × p_scale``.
 
 Every design's energy [J] and ISE [rpm² s] are kept; the Pareto front (no other design of any family has both
@@ -46,7 +48,8 @@ def _metrics(traj, reference):
 
 
 def fuzzy_designs(base: dict, n_side: int):
-    """``n_side³`` fuzzy-PID parameter sets over kp_max × e_scale × p_scale (a stacked pytree) and the grid."""
+    """``n_side³`` fuzzy-PID parameter sets over kp_max × e_scale × p_scale (a stacked pytree) and the
+    grid."""
     grid = list(itertools.product(np.linspace(0.3, 1.2, n_side), np.geomspace(25.0, 200.0, n_side),
                                   np.geomspace(33.0, 264.0, n_side)))
     cols = np.array(grid).T

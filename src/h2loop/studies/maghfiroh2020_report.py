@@ -22,7 +22,7 @@ def figure_profiles(trajs, tests, title, path):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(len(tests), 3, figsize=(12, 3.2 * len(tests)), squeeze=False)
-    for row, test in zip(axes, tests):
+    for row, test in zip(axes, tests, strict=False):
         for kind, tr in trajs[test].items():
             t, y, r = tr.t, tr["speed [rpm]"], tr[REFERENCE]
             e2 = (r - y) ** 2
@@ -34,7 +34,7 @@ def figure_profiles(trajs, tests, title, path):
         row[0].set_ylabel("speed [rpm]")
         row[1].set_ylabel("energy [J]")
         row[2].set_ylabel("ISE [rpm² s]")
-        for ax, what in zip(row, ("speed", "energy", "ISE")):
+        for ax, what in zip(row, ("speed", "energy", "ISE"), strict=False):
             ax.set_title(f"{TITLES[test]}: {what}", fontsize=9)
             ax.set_xlabel("time [s]")
             ax.grid(alpha=0.3)
@@ -73,9 +73,10 @@ def _table(res):
     for t in res:
         b = res[t]["pid"]
         for k, m in res[t].items():
+            pe, pi = 100 * m["Energy"] / b["Energy"], 100 * m["ISE"] / b["ISE"]
             lines.append(f"| {TITLES[t]} | {NAMES[k]} | {m['SettlingTime']:.1f} | {m['Overshoot']:.1f} | "
-                         f"{m['LoadOvershoot']:.1f} | {m['Energy']:.1f} | {100 * m['Energy'] / b['Energy']:.2f} | "
-                         f"{m['ISE']:.0f} | {100 * m['ISE'] / b['ISE']:.2f} | {m['IAE']:.0f} | {m['ITAE']:.0f} |")
+                         f"{m['LoadOvershoot']:.1f} | {m['Energy']:.1f} | {pe:.2f} | "
+                         f"{m['ISE']:.0f} | {pi:.2f} | {m['IAE']:.0f} | {m['ITAE']:.0f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -87,7 +88,8 @@ def report_text(res, rows, lqr_info, sweep_info, comparison_md, front) -> str:
     K = lqr_info["K"]
     return f"""# Maghfiroh et al. (2020): PID, LQR and hybrid fuzzy-PID on a DC-motor conveyor
 
-Seed 001, "Hybrid fuzzy-PID like optimal control to reduce energy consumption". The paper's numbers are hardware
+Seed 001, "Hybrid fuzzy-PID like optimal control to reduce energy consumption". The paper's numbers are
+hardware
 measurements; this study runs the same five tests on the identified model of eq. (1) with an electrical model
 that gives the current (docs/models/conveyor.md), and checks the paper's claims.
 
@@ -98,7 +100,8 @@ that gives the current (docs/models/conveyor.md), and checks the paper's claims.
 - **Ts = 0.5 s**: at 200 rpm all controllers sit at the 12 V limit and the speed follows the open-loop
   response, which settles (2 %) after 67 samples; Table 1's 30 s (PID) and 34 s (fuzzy-PID) give
   Ts = 0.45-0.51 s, and a fit of the PID and LQR settling times at 100 rpm gives 0.475-0.5 s.
-- Simulated plant: shaft-referred DC motor with eq. (1)'s DC gain and dominant pole (8.43 s), R = 12 V / 5.5 A,
+- Simulated plant: shaft-referred DC motor with eq. (1)'s DC gain and dominant pole (8.43 s), R = 12 V / 5.5
+A,
   no-load current 3.14 A at 200 rpm (from Table 1's PID energy over an assumed 60 s test); loads as belt
   friction μ m g r (μ = 0.1, r = 25 mm) and inertia m r².
 

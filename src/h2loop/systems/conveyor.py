@@ -1,9 +1,11 @@
-"""Seed 001's mini conveyor (parameter set ``maghfiroh2020``) under PID, LQR or hybrid fuzzy-PID speed control.
+"""Seed 001's mini conveyor (parameter set ``maghfiroh2020``) under PID, LQR or hybrid fuzzy-PID speed
+control.
 
 ``controller.type`` picks the controller: ``"pid"`` (parallel PID, Kp = 0.3, Ki = 0.386, Kd = 0.042),
 ``"lqr"`` (``u = N_r r - K [y_k, y_{k-1}]`` with K = [1.97 0.14] on eq. (1)'s states and the feed-forward gain
 N_r of eq. (1), optional integral action) or ``"fuzzy_pid"`` (ideal PID whose Kp the shipped FIS
-``maghfiroh2020_kp.fis`` sets from error and power). All sample at ``controller.sample_time`` and drive the motor
+``maghfiroh2020_kp.fis`` sets from error and power). All sample at ``controller.sample_time`` and drive the
+motor
 voltage within ``[controller.u_min, controller.u_max]``. Signals: ``speed reference [rpm]`` and ``load mass``
 (kg on the belt).
 """
@@ -50,8 +52,9 @@ def controller_from(params, kind=None):
         raise ParameterError("controller.u_min", lo, f"below controller.u_max = {hi:g}")
     out = Variable("voltage", "V")
     if kind == "pid":
-        return PID("speed", REFERENCE, out, ts, kp=params["controller.pid.kp"], ki=params["controller.pid.ki"],
-                   kd=params["controller.pid.kd"], tf=params["controller.pid.tf"], u_min=lo, u_max=hi)
+        return PID("speed", REFERENCE, out, ts, kp=params["controller.pid.kp"],
+                   ki=params["controller.pid.ki"], kd=params["controller.pid.kd"],
+                   tf=params["controller.pid.tf"], u_min=lo, u_max=hi)
     if kind == "lqr":
         K = [params["controller.lqr.k1"], params["controller.lqr.k2"]]
         nr = tracking_gain(IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C, K, discrete=True)
@@ -78,7 +81,8 @@ def summarize(traj) -> dict:
     ``step_info`` (python-control names) of the speed against the final set point."""
     t, y, r = traj.t, traj["speed [rpm]"], traj[REFERENCE]
     e = r - y
-    out = {"Energy": float(traj["energy [J]"][-1] - traj["energy [J]"][0]), "ISE": ise(t, e), "IAE": iae(t, e),
-           "ITAE": itae(t, e), "Energy (trapezoid of u i)": energy(t, traj["electrical power [W]"])}
+    out = {"Energy": float(traj["energy [J]"][-1] - traj["energy [J]"][0]), "ISE": ise(t, e),
+           "IAE": iae(t, e), "ITAE": itae(t, e),
+           "Energy (trapezoid of u i)": energy(t, traj["electrical power [W]"])}
     out.update(step_info(t, y, yfinal=float(r[-1])))
     return out
