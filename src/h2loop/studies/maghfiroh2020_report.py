@@ -68,13 +68,15 @@ def claims(res) -> list[tuple[str, bool, str]]:
 
 
 def _table(res):
-    lines = ["| test | controller | SettlingTime [s] | Overshoot [%] | load overshoot [%] | Energy [J] | "
-             "% energy | ISE [rpm² s] | % ISE | IAE [rpm s] | ITAE [rpm s²] |", "|" + "---|" * 11]
+    lines = ["| test | controller | RiseTime [s] | SettlingTime [s] | Overshoot [%] | load overshoot [%] | "
+             "Energy [J] | % energy | ISE [rpm² s] | % ISE | IAE [rpm s] | ITAE [rpm s²] |",
+             "|" + "---|" * 12]
     for t in res:
         b = res[t]["pid"]
         for k, m in res[t].items():
             pe, pi = 100 * m["Energy"] / b["Energy"], 100 * m["ISE"] / b["ISE"]
-            lines.append(f"| {TITLES[t]} | {NAMES[k]} | {m['SettlingTime']:.1f} | {m['Overshoot']:.1f} | "
+            lines.append(f"| {TITLES[t]} | {NAMES[k]} | {m['RiseTime']:.1f} | {m['SettlingTime']:.1f} | "
+                         f"{m['Overshoot']:.1f} | "
                          f"{m['LoadOvershoot']:.1f} | {m['Energy']:.1f} | {pe:.2f} | "
                          f"{m['ISE']:.0f} | {pi:.2f} | {m['IAE']:.0f} | {m['ITAE']:.0f} |")
     return "\n".join(lines) + "\n"
