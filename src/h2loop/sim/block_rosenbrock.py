@@ -32,6 +32,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.errors import ParameterError
+
 __all__ = ["BlockPattern", "block_pattern", "jacobian_blocks", "make_stepper", "block_rosenbrock_advance", "ROS3"]
 
 _G = 0.43586652150845899941601945119356
@@ -58,9 +60,9 @@ class BlockPattern:
         far = tuple(int(f) for f in far)
         nb = len(sizes)
         if len(far) != nb or any(s < 1 for s in sizes):
-            raise ValueError("block_structure: sizes and far must have one entry per block, sizes >= 1")
-        if any(not (-1 <= f < b - 1 or (f == -1)) for b, f in enumerate(far)):
-            raise ValueError("block_structure: far[b] must be an earlier block than b - 1, or -1")
+            raise ParameterError("block_structure", (sizes, far), "one size >= 1 and one far index per block")
+        if any(not (f == -1 or 0 <= f < b - 1) for b, f in enumerate(far)):
+            raise ParameterError("block_structure far", far, "far[b] < b - 1 (an earlier block) or -1")
         self.sizes, self.far, self.nb = sizes, far, nb
         self.m = max(sizes)
         self.n = int(sum(sizes))
@@ -103,7 +105,7 @@ def block_pattern(plant, n: int) -> BlockPattern:
         return BlockPattern((n,), (-1,))
     sizes, far = bs()
     if sum(sizes) != n:
-        raise ValueError(f"block_structure sizes sum to {sum(sizes)}, the plant has {n} states")
+        raise ParameterError("block_structure sizes", f"sum {sum(sizes)}", f"the plant's {n} states")
     return BlockPattern(sizes, far)
 
 
