@@ -1,12 +1,17 @@
-"""Control laws as discrete ``init``/``step`` controllers. Imports :mod:`h2loop.core` only."""
+"""Control laws as discrete ``init``/``step`` controllers. Imports :mod:`h2loop.core` only.
 
-from .pid import PID as PID
-from .pid import pid_law as pid_law
-from .state_feedback import StateFeedback as StateFeedback
-from .fuzzy import FuzzyVariable as FuzzyVariable
-from .fuzzy import MamdaniFIS as MamdaniFIS
-from .fuzzy_pid import FuzzyPID as FuzzyPID
-from .fuzzy_pid import kp_scheduler as kp_scheduler
-from .lqr import LQRTracking as LQRTracking
-from .lqr import dlqr as dlqr
-from .lqr import lqr as lqr
+Names are imported on first use (``from h2loop.controllers import PID`` loads only ``pid.py``).
+"""
+
+from ..core.lazy import lazy_exports
+
+_EXPORTS = {
+    "PID": "pid", "pid_law": "pid",
+    "StateFeedback": "state_feedback",
+    "FuzzyVariable": "fuzzy", "MamdaniFIS": "fuzzy",
+    "FuzzyPID": "fuzzy_pid", "kp_scheduler": "fuzzy_pid",
+    "LQRTracking": "lqr", "lqr": "lqr", "dlqr": "lqr",
+    "PasPI": "pas_pi",
+    "DecentralizedPI": "decentralized", "Loop": "decentralized",
+}
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,26 @@
+"""The curated public API: every lazily exported name resolves, and importing a PID does not load scipy.
+
+Oracle: the export tables themselves, and ``sys.modules`` in a fresh interpreter.
+"""
+
+import subprocess
+import sys
+
+import pytest
+
+import h2loop.controllers
+import h2loop.models
+
+
+@pytest.mark.parametrize("pkg", [h2loop.controllers, h2loop.models], ids=lambda p: p.__name__)
+def test_every_export_resolves(pkg):
+    for name in pkg.__all__:
+        assert getattr(pkg, name) is not None
+    with pytest.raises(AttributeError):
+        pkg.NoSuchThing  # noqa: B018
+
+
+def test_pid_import_does_not_load_scipy():
+    code = "import sys; from h2loop.controllers import PID; print('scipy.linalg' in sys.modules)"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "False"
