@@ -1,0 +1,187 @@
+"""Study garcia2012: decentralised PI control of the three-stage ethanol steam reformer (seed 003).
+
+García, Serra, Llorca, Riera (2012), "Design of linear controllers applied to an ethanol steam reformer for
+PEM fuel cell applications", on the model of the reference specification ``reformer.md`` (parameter set
+``garcia2012``): Table 2 and the 11 s delay; the steady-state gains, RGA, CN and MRI of all 30 pairings
+(§11 finite-difference definition); ZN (reaction curve) and SIMC tuning from simulated steps; the five
+structures of Table 1 with Table 3's gains and with h2loop's gains on the published set-point scenarios
+(Figs. 1-4), reachability of each target on this model, 2 % disturbance steps of the non-manipulated inputs
+(section 5), structure 1 from OP1-OP4 (Figs. 5-6), and the paper's qualitative claims checked with numbers.
+``quick=True`` runs structure 1 only, on short horizons (the test).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import params as registry
+from ..analysis import condition_number, finite_difference_gains, mri, rank_pairings, rga
+from ..io.atomic import write_text
+from ..io.results import write_json
+from ..systems import reformer as ref
+from . import garcia2012_figures as figs
+from . import garcia2012_runs as runs
+from .comparison import load_published, markdown_table, write_comparison
+from .garcia2012_report import claims, report_text, rows
+
+__all__ = ["reproduce", "STUDY"]
+
+STUDY = "garcia2012"
+NON_MANIPULATED = {s: tuple(n for n in runs.INPUT_NAMES if n not in ref.STRUCTURES[s]) for s in ref.STRUCTURES}
+OPS = {"OP1 (F_E +10 %)": "F_E", "OP2 (F_W +10 %)": "F_W", "OP3 (T_in +10 %)": "T_in",
+       "OP4 (T_F2 +10 %)": "T_F2"}
+
+
+def _scenario(s, quick):
+    sc = dict(ref.SETPOINT_SCENARIOS[s])
+    if quick:
+        sc.update(duration=500.0, H2=(250.0, sc["H2"][1]), CO=(50.0, sc["CO"][1]))
+    return sc
+
+
+def _refs(sc):
+    return ((sc["H2"][0], 1.0, 1.0 + sc["H2"][1]), (sc["CO"][0], 1.0, 1.0 + sc["CO"][1]))
+
+
+def _setpoint_metrics(ctx, tr, s, sc, **kw):
+    co = runs.change_metrics(ctx, tr, s, sc["CO"][0], sc["H2"][0], 1, **kw)
+    h2 = runs.change_metrics(ctx, tr, s, sc["H2"][0], sc["duration"], 0, **kw)
+    return {"CO change": co, "H2 change": h2}
+
+
+def _disturbance_metrics(ctx, tr, s, times, duration):
+    out = {}
+    t = tr.t
+    for k, (name, t0) in enumerate(zip(NON_MANIPULATED[s], times, strict=True)):
+        t1 = times[k + 1] if k + 1 < len(times) else duration
+        m = (t >= t0) & (t <= t1)
+        dev = {o: np.asarray(tr[f"{o} [mol/s]"])[m] / np.asarray(tr[f"{r} [-]"])[m] - 1
+               for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True)}
+        out[name] = {f"peak {o} [%]": float(100 * dev[o][np.argmax(np.abs(dev[o]))]) for o in dev} | {
+            f"end {o} [%]": float(100 * dev[o][-1]) for o in dev}
+    return out
+
+
+def reproduce(out_dir, quick=False, progress=None) -> dict:
+    """Run the study; write comparison.csv, report.md, figures and summary.json; return a summary."""
+    t_start = time.perf_counter()
+    say = progress or (lambda s: None)
+    out = Path(out_dir) / STUDY
+    out.mkdir(parents=True, exist_ok=True)
+    ps = registry.load(STUDY)
+    ctx = runs.context(ps)
+    res = {"quick": quick, "y0": ctx.y0.tolist(), "u0": ctx.u0.tolist()}
+
+    say("steady state, gain matrix, the 30 pairings")
+    G = finite_difference_gains(lambda u: ctx.steady(u)[0], ctx.u0, h=0.01)
+    G10 = finite_difference_gains(lambda u: ctx.steady(u)[0], ctx.u0, h=0.10, scheme="forward")
+    res["G"], res["G_10pct"] = G.tolist(), G10.tolist()
+    res["ranking"] = rank_pairings(G, runs.INPUT_NAMES, runs.OUTPUT_NAMES)
+    res["structures"] = {}
+    for s, names in ref.STRUCTURES.items():
+        S = G[:, [runs.INPUT_NAMES.index(n) for n in names]]
+        res["structures"][s] = {"lambda11": float(rga(S)[0, 0]), "CN": float(condition_number(S)),
+                                "MRI": float(mri(S))}
+    X = ctx.plant.stage_arrays(ctx.plant.initial_state(ctx.plant.params))
+    a_in = np.asarray(ctx.plant.atoms(np.array([ctx.u0[0], 0, ctx.u0[1], 0, 0, 0, 0.0])))
+    res["atom_closure"] = float(np.max(np.abs(np.asarray(ctx.plant.atoms(X[2, -1, :7])) / a_in - 1)))
+
+    say("open-loop steps (pure delay, FOPDT fits)")
+    dur_ol = 300.0 if quick else 1000.0
+    t, h2, _ = runs.open_loop_step(ctx, "F_E", 0.10, dur_ol)
+    final = ctx.steady(ctx.u0 * np.array([1.1, 1, 1, 1, 1, 1]))[0, 0]
+    frac = (h2 - h2[0]) / (final - h2[0])
+    k = int(np.argmax(frac >= 0.02))
+    res["t2"] = float(t[k - 1] + (0.02 - frac[k - 1]) * (t[k] - t[k - 1]) / (frac[k] - frac[k - 1]))
+    used = {"F_E", "F_W"} if quick else {n for s in ref.STRUCTURES for n in ref.STRUCTURES[s]}
+    steps = {}
+    for name in sorted(used):
+        rel = 0.01
+        t, a, b = runs.open_loop_step(ctx, name, rel, dur_ol)
+        steps[name] = (t, a, b, rel)
+    tuned, res["tuning"] = {}, {}
+    todo = (1,) if quick else tuple(ref.STRUCTURES)
+    for s in todo:
+        tn = runs.tune(ctx, s, steps)
+        res["tuning"][s] = tn
+        pick = [tn[f"loop{k}"]["simc"] or tn[f"loop{k}"]["zn"] for k in (1, 2)]
+        tuned[s] = (pick[0].kp, pick[0].ki, pick[1].kp, pick[1].ki)
+
+    say("reachability of the published targets")
+    res["reach"] = {}
+    for s in ref.STRUCTURES:
+        sc = ref.SETPOINT_SCENARIOS[s]
+        res["reach"][s] = {"published": runs.reachability(ctx, s, sc["H2"][1], sc["CO"][1], G),
+                           "CO only": runs.reachability(ctx, s, 0.0, sc["CO"][1], G),
+                           "10 %/10 %": runs.reachability(ctx, s, 0.10, 0.10, G)}
+
+    say("closed loops: published and tuned gains, disturbances")
+    traj, res["closed"], res["disturbance"] = {}, {}, {}
+    for s in todo:
+        sc = _scenario(s, quick)
+        say(f"structure {s}")
+        traj[s] = {}
+        for label, g in (("Table 3", ref.gains(ps, s)), ("h2loop SIMC", tuned[s])):
+            tr = runs.closed_loop(ctx, s, g, sc["duration"], _refs(sc))
+            traj[s][label] = tr
+            res["closed"].setdefault(s, {})[label] = {"gains": list(map(float, g))} | _setpoint_metrics(
+                ctx, tr, s, sc)
+        times = [sc["duration"] * (0.1 + 0.2 * k) for k in range(4)]
+        dist = {n: (tk, 1.0, 1.02) for n, tk in zip(NON_MANIPULATED[s], times, strict=True)}
+        tr = runs.closed_loop(ctx, s, tuned[s], sc["duration"], dist=dist)
+        res["disturbance"][s] = _disturbance_metrics(ctx, tr, s, times, sc["duration"])
+
+    say("structure 1 from OP1-OP4")
+    sc = _scenario(1, quick)
+    op_runs, res["ops"] = {"nominal": traj[1]["Table 3"]}, {}
+    for label, name in (list(OPS.items())[:1] if quick else OPS.items()):
+        u_op = ctx.u0.copy()
+        u_op[runs.INPUT_NAMES.index(name)] *= 1.10
+        tr = runs.closed_loop(ctx, 1, ref.gains(ps, 1), sc["duration"], _refs(sc), u_op=u_op)
+        op_runs[label] = tr
+        res["ops"][label] = _setpoint_metrics(ctx, tr, 1, sc, y0=ctx.steady(u_op)[0], u_nom=u_op)
+    res["ops"]["nominal"] = res["closed"][1]["Table 3"]
+
+    say("figures, comparison, report")
+    u_nom = dict(zip(runs.INPUT_NAMES, ctx.u0, strict=True))
+    figures = [figs.outputs_figure(out / "fig1_structure1_outputs.png", traj[1],
+                                   "Fig. 1: structure 1, +10 % CO ref at 50 s, +10 % H2 ref at 400 s"),
+               figs.inputs_figure(out / "fig2_structure1_inputs.png", traj[1], ref.STRUCTURES[1], u_nom,
+                                  "Fig. 2: structure 1, manipulated variables")]
+    if not quick:
+        figures.append(figs.outputs_figure(out / "fig3_structure2_outputs.png", traj[2],
+                                           "Fig. 3: structure 2, +1 % CO ref at 500 s, +1 % H2 ref at 7200 s"))
+        figures.append(figs.outputs_figure(out / "fig4_structure3_outputs.png", traj[3],
+                                           "Fig. 4: structure 3, +10 % CO ref at 50 s, +5 % H2 ref at 4000 s"))
+    figures.append(figs.op_figure(out / "fig5_op_h2.png", op_runs, "F_H2", "Fig. 5: structure 1 from OP1-OP4, F_H2"))
+    figures.append(figs.op_figure(out / "fig6_op_co.png", op_runs, "F_CO", "Fig. 6: structure 1 from OP1-OP4, F_CO"))
+
+    published = load_published(STUDY)
+    table = rows(res, published)
+    write_comparison(out / "comparison.csv", table)
+    res["claims"] = claims(res)
+    write_text(out / "report.md", report_text(res, markdown_table(table), [Path(f).name for f in figures]))
+    wall = time.perf_counter() - t_start
+    res["wall time [s]"] = wall
+    write_json(_jsonable(res), out / "summary.json")
+    return {"rows": table, "figures": [str(f) for f in figures], "wall_s": wall, "results": res,
+            "report": str(out / "report.md"), "comparison": str(out / "comparison.csv")}
+
+
+def _jsonable(v):
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, bool | int | float | str) or v is None:
+        return v
+    if hasattr(v, "as_dict"):
+        return v.as_dict()
+    return str(v)

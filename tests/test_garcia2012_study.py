@@ -1,0 +1,56 @@
+"""The garcia2012 study in quick mode (structure 1, short horizons): files, Table 2, delay, claims."""
+
+import csv
+
+import pytest
+
+from h2loop.studies import garcia2012
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    out = tmp_path_factory.mktemp("garcia2012")
+    steps = []
+    r = garcia2012.reproduce(out, quick=True, progress=steps.append)
+    r["steps"] = steps
+    r["dir"] = out / "garcia2012"
+    return r
+
+
+def test_writes_comparison_report_and_figures(result):
+    """Oracle: the study contract (comparison.csv columns, report.md, Figs. 1, 2, 5, 6 in quick mode)."""
+    d = result["dir"]
+    names = {p.name for p in d.iterdir()}
+    assert {"comparison.csv", "report.md", "summary.json", "fig1_structure1_outputs.png",
+            "fig2_structure1_inputs.png", "fig5_op_h2.png", "fig6_op_co.png"} <= names
+    with open(d / "comparison.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == ["quantity", "unit", "published", "reproduced", "rel_error", "source", "note"]
+    text = (d / "report.md").read_text()
+    assert "all 30 pairings" in text and text.count("→H2, ") == 30
+    assert result["steps"][0].startswith("steady state")
+
+
+def test_table2_and_delay_reproduced(result):
+    """Oracle: seed Table 2 (6.39e-3 / 1.34e-4 mol/s) and section 3 (pure delay ≈ 11 s; spec §12: 11.0 s)."""
+    by = {r.quantity: r for r in result["rows"]}
+    assert abs(by["nominal outlet F_H2"].rel_error) < 1e-6
+    assert abs(by["nominal outlet F_CO"].rel_error) < 1e-6
+    t2 = by["pure delay of the dynamic response (t2% of F_H2, +10 % F_E step)"].reproduced
+    assert t2 == pytest.approx(11.0, abs=0.15)
+
+
+def test_structure1_closed_loop_and_reachability(result):
+    """Oracles: seed section 4 (structure 1 settles the H2 change in ≈ 200 s with Table 3 gains) and spec
+    §11/§15 (structure 1 moves F_E +10.4 %, F_W +11.5 % at steady state; structures 3-5 not reachable)."""
+    res = result["results"]
+    h2 = res["closed"][1]["Table 3"]["H2 change"]
+    assert 100 < h2["settling [s]"] < 300
+    reach = res["reach"]
+    assert reach[1]["published"]["within_limits"]
+    assert reach[1]["published"]["moves [%]"] == pytest.approx([10.4, 11.5], abs=0.1)
+    assert not any(reach[s]["published"]["within_limits"] for s in (3, 4, 5))
+    assert reach[2]["published"]["within_limits"]
+    assert res["structures"][1]["CN"] == pytest.approx(5.74, abs=0.01)
+    verdicts = {c[0]: c[1] for c in res["claims"]}
+    assert verdicts["Structure 1 needs F_E +17 % and F_W −6 % (Fig. 2)"] == "refuted"
