@@ -1,7 +1,7 @@
 """Every script in examples/ runs to completion (PyBaMM runs its examples in its tests too).
 
-Oracle: the facts each example prints, checked against the reference spec where it states them (the stack's
-open-circuit voltage and 48 % nominal point), and its exit status.
+Oracle: the facts each example prints, checked against the reference specs where they state them (the stack's
+open-circuit voltage and 48 % nominal point; the reformer's RGA and condition numbers), and its exit status.
 """
 
 import subprocess
@@ -15,7 +15,10 @@ EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
 # shorter horizons where an example takes a duration argument (the full ones run by hand)
 ARGS = {"sweep_1000_designs.py": ["5"]}
 EXPECT = {"polarization_curve.py": ["OCV 0.983 V/cell", "efficiency 48.0 %"],
-          "sweep_1000_designs.py": ["1000 designs: 1000 computed"]}
+          "sweep_1000_designs.py": ["1000 designs: 1000 computed"],
+          # reformer spec section 11: structure 1 lambda11 0.787, CN 5.74; structure 4 CN 928
+          "rga_table.py": ["0.787", "5.74", "928.07"],
+          "pid_vs_lqr.py": ["pid", "lqr", "fuzzy_pid"]}
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
