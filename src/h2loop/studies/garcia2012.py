@@ -57,9 +57,12 @@ def _disturbance_metrics(ctx, tr, s, times, duration):
     t = tr.t
     for k, (name, t0) in enumerate(zip(NON_MANIPULATED[s], times, strict=True)):
         t1 = times[k + 1] if k + 1 < len(times) else duration
-        m = (t >= t0) & (t <= t1)
+        m = (t >= t0 - 1e-9) & (t < t1 - 1e-9)
+        # deviation from the references, counted from its value when this step is applied (the previous
+        # step may not have been rejected fully yet)
         dev = {o: np.asarray(tr[f"{o} [mol/s]"])[m] / np.asarray(tr[f"{r} [-]"])[m] - 1
                for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True)}
+        dev = {o: d - d[0] for o, d in dev.items()}
         out[name] = {f"peak {o} [%]": float(100 * dev[o][np.argmax(np.abs(dev[o]))]) for o in dev} | {
             f"end {o} [%]": float(100 * dev[o][-1]) for o in dev}
     return out

@@ -182,6 +182,9 @@ def report_text(res, comparison_md: str, figure_names) -> str:
                  f"{r['rga_number']:.3g} | {r['niederlinski']:.3g} | {r['condition_number']:.3g} | "
                  f"{r['mri']:.3g} | {'yes' if r['viable'] else 'no'} | {s} |")
     L += ["", "## Tuning (FOPDT of simulated +1 % steps; gains in absolute SI units, parallel form)", "",
+          "ZN: Ziegler-Nichols reaction curve (tangent fit), as the paper's Z-N rows. SIMC: Skogestad's rule on the "
+          "least-squares FOPDT with τc = max(2L, T/3); these are the 'h2loop SIMC' gains of the closed loops "
+          "(signs from the gain matrix).", "",
           "| structure | loop | K | L [s] | T [s] (least squares) | ZN Kp | ZN Ki | SIMC Kp | SIMC Ki | Table 3 Kp | "
           "Table 3 Ki |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for s, tn in res["tuning"].items():
@@ -221,6 +224,8 @@ def report_text(res, comparison_md: str, figure_names) -> str:
           "(g(F_H2, T_in) ≈ −0.0017, g(F_H2, T_F1) ≈ −0.076): the published positive gains drive them the wrong "
           "way, and h2loop's tuned gains (sign from the gain matrix) saturate the input instead.", "",
           "## Disturbance rejection (2 % steps of the non-manipulated inputs, h2loop SIMC gains)", "",
+          "Deviations from the references in %, counted from the moment each step is applied; 'at next step': "
+          "just before the next disturbance (the end of the run for the last).", "",
           "| structure | input | peak F_H2 | peak F_CO | F_H2 at next step | F_CO at next step |",
           "|---|---|---|---|---|---|"]
     for s, d in res["disturbance"].items():

@@ -126,8 +126,9 @@ def tune(ctx: Context, structure: int, steps: dict) -> dict:
 
     ``steps[input] = (t, F_H2, F_CO, rel)``. The FOPDT is fitted (``tangent`` for ZN, as the paper's
     reaction curve; ``least_squares`` for SIMC) to the paired output, its final value the exact new steady
-    state. SIMC uses τc = 2L (Skogestad's robust choice, for the loop interaction, λ11 ≈ 0.8 in structure
-    1). Gains are in absolute SI units.
+    state. SIMC uses τc = max(2L, T/3): twice the dead time (Skogestad's robust choice, for the loop
+    interaction, λ11 ≈ 0.8 in structure 1), and for the slow furnace loops (T ≈ 1400 s) no faster than a
+    third of the open-loop time constant, so the temperature moves stay moderate. Gains in absolute SI.
     """
     out = {}
     for loop, (name, k) in enumerate(zip(ref.STRUCTURES[structure], (1, 2), strict=True)):
@@ -146,7 +147,7 @@ def tune(ctx: Context, structure: int, steps: dict) -> dict:
                 fits[method] = str(e)
         zn = ziegler_nichols(fits["tangent"], "PI") if not isinstance(fits["tangent"], str) else None
         fo = fits["least_squares"]
-        sm = simc(fo, 2.0 * fo.dead_time) if not isinstance(fo, str) else None
+        sm = simc(fo, max(2.0 * fo.dead_time, fo.time_constant / 3)) if not isinstance(fo, str) else None
         out[f"loop{k}"] = {"input": name, "output": OUTPUT_NAMES[loop], "fopdt": fits, "zn": zn, "simc": sm}
     return out
 
@@ -186,7 +187,7 @@ def change_metrics(ctx: Context, tr, structure: int, t_change: float, t_end: flo
     y0 = ctx.y0 if y0 is None else y0
     u_nom = ctx.u0 if u_nom is None else u_nom
     t = tr.t
-    m = (t >= t_change - 1e-9) & (t <= t_end + 1e-9)
+    m = (t >= t_change - 1e-9) & (t < t_end - 1e-9)  # up to the next change (exclusive)
     ys = [np.asarray(tr[f"{n} [mol/s]"])[m] for n in OUTPUT_NAMES]
     rs = [np.asarray(tr[f"{n} [-]"])[m] for n in ref.REFERENCES]
     r_before = float(np.asarray(tr[f"{ref.REFERENCES[which]} [-]"])[np.flatnonzero(t < t_change)[-1]])
