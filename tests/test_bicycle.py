@@ -37,10 +37,11 @@ def _scenario(grade, duration=120.0):
 def runs():
     out = {}
     s = _system()
-    out["flat"] = sim.simulate(s.plant, s.controllers, _scenario(s.signals["grade"]))
-    out["slope"] = sim.simulate(s.plant, s.controllers, _scenario(bike_system.slope_staircase()))
+    out["flat"] = s.postprocess(sim.simulate(s.plant, s.controllers, _scenario(s.signals["grade"])))
+    out["slope"] = s.postprocess(sim.simulate(s.plant, s.controllers, _scenario(bike_system.slope_staircase())))
     s = _system(**{"controller.speed_control": True})
-    out["slope_pi"] = sim.simulate(s.plant, s.controllers, _scenario(bike_system.slope_staircase()))
+    out["slope_pi"] = s.postprocess(sim.simulate(s.plant, s.controllers,
+                                                 _scenario(bike_system.slope_staircase())))
     return out
 
 
@@ -161,7 +162,9 @@ def design_batch():
         pp = {g: dict(v) for g, v in s.plant.params.items()}
         pp["stack"].update(cells=float(k), fuel_pressure=pf)
         pps.append(pp)
-    return sim.batch(s.plant, s.controllers, _scenario(s.signals["grade"]), plant_params=sim.stack(pps))
+    pp = sim.stack(pps)
+    tr = sim.batch(s.plant, s.controllers, _scenario(s.signals["grade"]), plant_params=pp)
+    return bike_system.with_outputs(tr, s.plant, pp)
 
 
 def test_batch_equals_single_run(design_batch, runs):
@@ -200,6 +203,17 @@ def test_one_quadrant_rule():
     assert float(dc_motor.armature_current_rate(-1.0, 10.0, 20.0, m)) == 0.0
     assert float(dc_motor.armature_current_rate(0.0, 20.0, 20.0, m)) == pytest.approx(1000.0)
     assert float(dc_motor.armature_current_rate(2.0, 10.0, 20.0, m)) == pytest.approx((10 - 1 - 18) / 2e-3)
+
+
+def test_outputs_after_the_run_equal_outputs_in_the_engine(runs):
+    """Oracle: the same plant logging every output inside the engine (g at t_n+ with the held inputs)."""
+    s = _system()
+    full = Bicycle(s.plant.params)
+    tr = sim.simulate(full, s.controllers, _scenario(bike_system.slope_staircase(), duration=20.0))
+    lean = runs["slope"]
+    for label in ("stack power [W]", "propulsion force [N]", "hydrogen flow [SLPM]", "air flow [lpm]",
+                  "stack current [A]"):
+        np.testing.assert_allclose(lean[label][:2001], tr[label], rtol=1e-12, atol=1e-9)
 
 
 def test_bad_parameters_are_rejected():

@@ -31,7 +31,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import equinox as eqx
+import jax
 import jax.numpy as jnp
+import numpy as np
 
 from ..core.errors import ParameterError
 from ..core.plant import AbstractPlant
@@ -39,7 +41,22 @@ from ..core.variable import Variable, variables
 from . import dc_motor as motor_eqs
 from . import pem_stack as stack_eqs
 
-__all__ = ["Bicycle", "GROUPS", "nest_values"]
+__all__ = ["Bicycle", "GROUPS", "ALL_OUTPUTS", "LEAN_OUTPUTS", "nest_values", "output_columns"]
+
+# "hydrogen flow" and "air flow" each appear twice (lpm at supply conditions, SLPM at 0 °C / 1 atm): the labels
+# differ, so both are trajectory columns; in a controller's measurement dict (keyed by name) the SLPM value wins.
+ALL_OUTPUTS = tuple(Variable(*v) for v in (
+    ("stack voltage", "V"), ("stack current", "A"), ("stack power", "W"), ("propulsion force", "N"),
+    ("armature voltage", "V"), ("motor torque", "N m"), ("rider torque", "N m"), ("crank torque", "N m"),
+    ("cell voltage", "V"), ("current density", "A/cm^2"), ("stack efficiency", "-"),
+    ("hydrogen consumption", "mol/s"), ("hydrogen flow", "lpm"), ("hydrogen flow", "SLPM"),
+    ("air flow", "lpm"), ("air flow", "SLPM"), ("acceleration", "m/s^2"),
+    ("slope force", "N"), ("wind force", "N"), ("rolling force", "N"),
+))
+"""Every output the plant can compute (:meth:`Bicycle.terms`), in this order."""
+LEAN_OUTPUTS = ALL_OUTPUTS[:1]
+"""Only the stack voltage, which the PAS/PI controller measures: the fast choice inside the engine; the
+other outputs are then computed afterwards from the logged states and inputs (:func:`output_columns`)."""
 
 GROUPS = {
     "constants": ("gas_constant", "faraday", "gravity"),
@@ -81,6 +98,11 @@ class Bicycle(AbstractPlant):
         ``{"constants", "air", "bike", "rider", "motor", "converter", "stack"}`` → ``{key: value}``; the
         stack and motor groups are validated by :func:`~h2loop.models.pem_stack.check_stack` and
         :func:`~h2loop.models.dc_motor.check_motor`.
+    outputs : sequence of str, optional
+        Labels or names of the outputs :meth:`g` returns (default: all of :data:`ALL_OUTPUTS`). Every output
+        is a pure function of ``(t, x, u)``, so a run with :data:`LEAN_OUTPUTS` followed by
+        :func:`output_columns` gives the same columns as a run with all outputs, and runs faster (each
+        logged output costs the engine a little every tick).
     """
 
     params: dict
@@ -96,18 +118,9 @@ class Bicycle(AbstractPlant):
         ("converter ratio", "-", "DC/DC voltage ratio d = U_a / V_s"),
         ("grade", "-", "road grade G = tan α"),
     ))
-    # "hydrogen flow" and "air flow" each appear twice (lpm at supply conditions, SLPM at 0 °C / 1 atm): the
-    # labels differ, so both are trajectory columns; in a controller's measurement dict the SLPM value wins.
-    outputs: tuple = eqx.field(static=True, default=tuple(Variable(*v) for v in (
-        ("stack voltage", "V"), ("stack current", "A"), ("stack power", "W"), ("propulsion force", "N"),
-        ("armature voltage", "V"), ("motor torque", "N m"), ("rider torque", "N m"), ("crank torque", "N m"),
-        ("cell voltage", "V"), ("current density", "A/cm^2"), ("stack efficiency", "-"),
-        ("hydrogen consumption", "mol/s"), ("hydrogen flow", "lpm"), ("hydrogen flow", "SLPM"),
-        ("air flow", "lpm"), ("air flow", "SLPM"), ("acceleration", "m/s^2"),
-        ("slope force", "N"), ("wind force", "N"), ("rolling force", "N"),
-    )))
+    outputs: tuple = eqx.field(static=True)
 
-    def __init__(self, params: Mapping):
+    def __init__(self, params: Mapping, outputs=None):
         missing = [g for g in GROUPS if g not in params]
         if missing:
             raise ParameterError("plant", sorted(params), f"groups {list(GROUPS)} (missing {missing})")
@@ -124,6 +137,17 @@ class Bicycle(AbstractPlant):
         if not 0 < nested["converter"]["efficiency"] <= 1:
             raise ParameterError("plant.converter.efficiency", nested["converter"]["efficiency"], "(0, 1]")
         self.params = nested
+        if outputs is None:
+            self.outputs = ALL_OUTPUTS
+        else:
+            chosen = []
+            for o in outputs:
+                o = o.label if isinstance(o, Variable) else o
+                hits = [v for v in ALL_OUTPUTS if o == v.label] or [v for v in ALL_OUTPUTS if o == v.name]
+                if not hits:
+                    raise ParameterError("outputs", o, "labels of ALL_OUTPUTS, e.g. 'stack power [W]'")
+                chosen.append(hits[0])
+            self.outputs = tuple(chosen)
 
     # -- the equations --------------------------------------------------------------------------------
     def terms(self, t, x, u, p) -> dict:
@@ -179,9 +203,44 @@ class Bicycle(AbstractPlant):
 
     def g(self, t, x, u, p):
         """The outputs in the order of :attr:`outputs`."""
-        q = self.terms(t, x, u, p)
-        return jnp.stack([q[v.label] if v.label in q else q[v.name] for v in self.outputs])
+        return _select(self.terms(t, x, u, p), self.outputs)
 
     def constrain(self, x, p):
         """One-quadrant converter: ``i_a ← max(i_a, 0)`` after each fixed step."""
         return x.at[2].set(motor_eqs.clamp_current(x[2]))
+
+
+def _select(q, outputs):
+    return jnp.stack([q[v.label] if v.label in q else q[v.name] for v in outputs])
+
+
+@eqx.filter_jit
+def _outputs_on_rows(plant, t, x, u, p, batched):
+    def one(t, x, u, p):
+        return jax.vmap(lambda a, b, c: _select(plant.terms(a, b, c, p), ALL_OUTPUTS))(t, x, u)
+
+    return jax.vmap(one)(t, x, u, p) if batched else one(t, x, u, p)
+
+
+def output_columns(plant: Bicycle, columns: Mapping, params=None) -> dict:
+    """Every output of :data:`ALL_OUTPUTS` evaluated on logged samples, as ``{label: array}``.
+
+    Parameters
+    ----------
+    plant : Bicycle
+    columns : mapping of label to array
+        A trajectory's columns: ``time [s]``, the states and the inputs (shape ``(n,)``, or ``(N, n)`` for a
+        batch of ``N`` designs).
+    params : pytree, optional
+        The plant parameters of the run (with a leading axis of ``N`` for a batch); default ``plant.params``.
+    """
+    t = jnp.asarray(columns["time [s]"])
+    x = jnp.stack([jnp.asarray(columns[v.label]) for v in plant.states], axis=-1)
+    u = jnp.stack([jnp.asarray(columns[v.label]) for v in plant.inputs], axis=-1)
+    batched = t.ndim == 2
+    p = plant.params if params is None else params
+    p = jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=float), p)
+    if batched and jax.tree_util.tree_leaves(p)[0].ndim == 0:
+        p = jax.tree_util.tree_map(lambda a: jnp.broadcast_to(a, t.shape[:1]), p)
+    out = np.asarray(_outputs_on_rows(plant, t, x, u, p, batched))
+    return {v.label: out[..., i] for i, v in enumerate(ALL_OUTPUTS)}

@@ -90,7 +90,8 @@ def run_all(setup: Setup, progress=None) -> dict:
     slope = Scenario(T, {"grade": bike.slope_staircase((0.0, t1, t2))}, solver=RK4)
     out = {}
 
-    def done(name, traj, labels):
+    def done(name, traj, labels, pp=None):
+        traj = bike.with_outputs(traj, plant, pp)  # the engine logs states, inputs and V_s only
         out[name] = (traj, labels, bike.metrics(traj.columns, setup.windows, setup.flat_max_window))
 
     say("Fig. 3: human power only, rider masses")
@@ -99,16 +100,16 @@ def run_all(setup: Setup, progress=None) -> dict:
                      tick=ps["controller.sample_time"])
     pp = _plant_variants(plant, [{("rider", "mass"): m, ("rider", "pedal_force"): f0 * m / m0}
                                  for m in setup.masses])
-    done("rider", sim.batch(plant, None, human, plant_params=pp), [f"M_r = {m:g} kg" for m in setup.masses])
+    done("rider", sim.batch(plant, None, human, plant_params=pp), [f"M_r = {m:g} kg" for m in setup.masses], pp)
 
     say("Figs. 4-6: number of cells")
     pp = _plant_variants(plant, [{("stack", "cells"): k} for k in setup.cells])
-    done("cells", sim.batch(plant, ctrls, flat, plant_params=pp), [f"k = {k:g}" for k in setup.cells])
+    done("cells", sim.batch(plant, ctrls, flat, plant_params=pp), [f"k = {k:g}" for k in setup.cells], pp)
 
     say("Figs. 7-9: hydrogen pressure")
     pp = _plant_variants(plant, [{("stack", "fuel_pressure"): p} for p in setup.pressures])
     done("pressure", sim.batch(plant, ctrls, flat, plant_params=pp),
-         [f"P_H2 = {p:g} bar" for p in setup.pressures])
+         [f"P_H2 = {p:g} bar" for p in setup.pressures], pp)
 
     say("Fig. 10: slope without and with control")
     cp = dict(ctrls[0].params)

@@ -16,10 +16,12 @@ import numpy as np
 
 from ..controllers.pas_pi import PasPI
 from ..core.signal import Constant, Steps
-from ..models.bicycle import Bicycle, nest_values
+from ..core.trajectory import Trajectory
+from ..models.bicycle import LEAN_OUTPUTS, Bicycle, nest_values, output_columns
 from .base import System
 
-__all__ = ["build", "controller_values", "summarize", "metrics", "slope_staircase", "WINDOWS", "OVERVIEW"]
+__all__ = ["build", "controller_values", "summarize", "metrics", "slope_staircase", "with_outputs", "WINDOWS",
+           "OVERVIEW"]
 
 WINDOWS = {"flat": (35.0, 40.0), "grade 1.7 %": (75.0, 80.0), "grade 2.6 %": (115.0, 120.0),
            "sweep": (110.0, 120.0)}
@@ -54,11 +56,28 @@ def controller_values(params) -> dict:
 
 
 def build(params) -> System:
-    """The bicycle system of a ``hung2020``-like parameter set (flat road unless a scenario sets ``grade``)."""
-    plant = Bicycle(nest_values(params.values("plant.")))
+    """The bicycle system of a ``hung2020``-like parameter set (flat road unless a scenario sets ``grade``).
+
+    The plant logs only the stack voltage inside the engine (the controller's measurement); ``postprocess``
+    (:func:`with_outputs`) adds every other output (stack current and power, propulsion force, flows, ...)
+    evaluated on the logged samples, the same numbers at a fraction of the cost.
+    """
+    plant = Bicycle(nest_values(params.values("plant.")), outputs=LEAN_OUTPUTS)
     ctrl = PasPI(controller_values(params), sample_time=params["controller.sample_time"],
                  speed_control=bool(params["controller.speed_control"]))
-    return System(plant, (ctrl,), {"grade": Constant(0.0)}, overview=OVERVIEW, summarize=summarize)
+    return System(plant, (ctrl,), {"grade": Constant(0.0)}, overview=OVERVIEW, summarize=summarize,
+                  postprocess=lambda traj: with_outputs(traj, plant))
+
+
+def with_outputs(traj: Trajectory, plant: Bicycle, params=None) -> Trajectory:
+    """``traj`` with every plant output added as a column (:func:`~h2loop.models.bicycle.output_columns`).
+
+    ``params`` are the plant parameters of the run (batched like the trajectory); default ``plant.params``.
+    """
+    cols = dict(traj.columns)
+    for label, col in output_columns(plant, cols, params).items():
+        cols.setdefault(label, col)
+    return Trajectory(cols, traj.status, dict(traj.meta))
 
 
 def _window(t, a, b):
