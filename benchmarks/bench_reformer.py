@@ -47,7 +47,7 @@ def _sparsity(plant):
     for b in range(len(sizes)):
         for c in (b, b - 1, far[b]):
             if c >= 0:
-                S[off[b]:off[b + 1], off[c]:off[c + 1]] = True
+                S[off[b] : off[b + 1], off[c] : off[c + 1]] = True
     return S.tocsr()
 
 
@@ -79,8 +79,15 @@ def scipy_closed_loop(system, horizon):
         if k == n:
             break
         uu = jnp.asarray(u)
-        sol = solve_ivp(lambda _t, z: np.asarray(f(z, uu)), (t, t + ts), x, method="BDF", rtol=RTOL,
-                        atol=ATOL, jac_sparsity=S)
+        sol = solve_ivp(
+            lambda _t, z, uu=uu: np.asarray(f(z, uu)),
+            (t, t + ts),
+            x,
+            method="BDF",
+            rtol=RTOL,
+            atol=ATOL,
+            jac_sparsity=S,
+        )
         if not sol.success:
             raise RuntimeError(f"scipy BDF failed at t = {t}: {sol.message}")
         x = sol.y[:, -1]
@@ -100,21 +107,31 @@ def main(horizon: float = 15000.0, with_scipy: bool = True):
 
     sc = Scenario(horizon, dict(system.signals), solver=SolverOptions("rosenbrock", rtol=RTOL, atol=ATOL))
     first, best, tr = timed(lambda: simulate(plant, system.controllers, sc), repeat=1)
-    ours = np.array([tr["F_H2 [mol/s]"][-1], tr["F_CO [mol/s]"][-1], tr["F_E [mol/s]"][-1],
-                     tr["F_W [mol/s]"][-1]])
+    ours = np.array(
+        [tr["F_H2 [mol/s]"][-1], tr["F_CO [mol/s]"][-1], tr["F_E [mol/s]"][-1], tr["F_W [mol/s]"][-1]]
+    )
     wl = f"reformer S1 closed loop {horizon:g} s, 1 s ticks"
     recs.append(record(wl, "h2loop rosenbrock (block)", best, first - best))
     if with_scipy:
         t0 = time.perf_counter()
         theirs = scipy_closed_loop(system, horizon)
         wall = time.perf_counter() - t0
-        recs.append(record(wl, "scipy BDF + jac_sparsity", wall, None,
-                           speedup_h2loop=wall / best,
-                           max_rel_diff=float(np.max(np.abs(ours / theirs - 1)))))
+        recs.append(
+            record(
+                wl,
+                "scipy BDF + jac_sparsity",
+                wall,
+                None,
+                speedup_h2loop=wall / best,
+                max_rel_diff=float(np.max(np.abs(ours / theirs - 1))),
+            )
+        )
     print_table(recs)
     if with_scipy:
-        print(f"h2loop / scipy speed-up: {recs[-1]['speedup_h2loop']:.2f}x; final outputs and moves agree to "
-              f"{recs[-1]['max_rel_diff']:.2e} relative")
+        print(
+            f"h2loop / scipy speed-up: {recs[-1]['speedup_h2loop']:.2f}x; final outputs and moves agree to "
+            f"{recs[-1]['max_rel_diff']:.2e} relative"
+        )
     return recs
 
 

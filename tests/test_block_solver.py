@@ -12,8 +12,14 @@ from h2loop.core import ParameterError, Scenario, SolverOptions, Step
 from h2loop.models import LinearPlant
 from h2loop.models.reformer import ReformerPlant
 from h2loop.sim import simulate
-from h2loop.sim.block_rosenbrock import BlockPattern, _factor, _solve, block_pattern, jacobian_blocks, \
-    make_stepper
+from h2loop.sim.block_rosenbrock import (
+    BlockPattern,
+    _factor,
+    _solve,
+    block_pattern,
+    jacobian_blocks,
+    make_stepper,
+)
 from h2loop.systems.reformer import plant_params
 
 G = 0.43586652150845899941601945119356
@@ -66,8 +72,15 @@ def test_convergence_order_is_three(small):
     plant, f, x0, pat = small
     T = 4.0
     fj, jj = jax.jit(f), jax.jit(jax.jacfwd(f, argnums=1))
-    ref = solve_ivp(lambda t, z: np.asarray(fj(t, z)), (0, T), np.asarray(x0), method="Radau",
-                    rtol=1e-12, atol=1e-16, jac=lambda t, z: np.asarray(jj(t, z)))
+    ref = solve_ivp(
+        lambda t, z: np.asarray(fj(t, z)),
+        (0, T),
+        np.asarray(x0),
+        method="Radau",
+        rtol=1e-12,
+        atol=1e-16,
+        jac=lambda t, z: np.asarray(jj(t, z)),
+    )
     step = jax.jit(make_stepper(f, pat))
     errs, hs = [], [0.5, 0.25, 0.125, 0.0625]
     scale = np.where([v.unit == "K" for v in plant.states], 1.0, 1e-2)
@@ -92,8 +105,16 @@ def test_reformer_step_response_matches_scipy_bdf():
     u = jnp.asarray(u0 * np.array([1.1, 1, 1, 1, 1, 1]))
     fj = jax.jit(lambda z: plant.f(0.0, z, u, p))
     jj = jax.jit(jax.jacfwd(lambda z: plant.f(0.0, z, u, p)))
-    ref = solve_ivp(lambda t, z: np.asarray(fj(z)), (0, 20), np.asarray(plant.initial_state(p)), method="BDF",
-                    rtol=1e-9, atol=1e-14, jac=lambda t, z: np.asarray(jj(z)), t_eval=tr.t)
+    ref = solve_ivp(
+        lambda t, z: np.asarray(fj(z)),
+        (0, 20),
+        np.asarray(plant.initial_state(p)),
+        method="BDF",
+        rtol=1e-9,
+        atol=1e-14,
+        jac=lambda t, z: np.asarray(jj(z)),
+        t_eval=tr.t,
+    )
     i = plant.state_index("F_H2 S3 node 15")
     np.testing.assert_allclose(tr["F_H2 S3 node 15 [mol/s]"], ref.y[i], rtol=2e-6)
     j = plant.state_index("T S2 node 8")
@@ -104,8 +125,13 @@ def test_dense_fallback_on_a_plant_without_blocks():
     """Oracle: the matrix exponential (scipy.linalg.expm) of a stiff linear system (eigenvalues -1, -1000)."""
     A = np.array([[-1.0, 0.0], [999.0, -1000.0]])
     plant = LinearPlant(A, np.array([[1.0], [0.0]]), np.eye(2), inputs=[("u", "-")])
-    sc = Scenario(2.0, {"u": 0.0}, initial_state={"x1": 1.0, "x2": 0.0},
-                  solver=SolverOptions("rosenbrock", rtol=1e-9, atol=1e-12), tick=0.5)
+    sc = Scenario(
+        2.0,
+        {"u": 0.0},
+        initial_state={"x1": 1.0, "x2": 0.0},
+        solver=SolverOptions("rosenbrock", rtol=1e-9, atol=1e-12),
+        tick=0.5,
+    )
     tr = simulate(plant, None, sc)
     exact = np.stack([expm(A * t) @ np.array([1.0, 0.0]) for t in tr.t])
     np.testing.assert_allclose(tr["x1 [-]"], exact[:, 0], rtol=1e-7)

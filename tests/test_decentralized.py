@@ -11,10 +11,13 @@ from h2loop.sim import simulate
 
 
 def _ctrl(kp=(2.0, -0.5), ki=(0.3, -0.1), lim=((-1.0, 3.0), (-2.0, 2.0))):
-    return DecentralizedPI([
-        Loop("y1", "r1", Variable("u1", "-"), kp[0], ki[0], 1.0, *lim[0]),
-        Loop("y2", "r2", Variable("u2", "-"), kp[1], ki[1], 0.0, *lim[1]),
-    ], 0.5)
+    return DecentralizedPI(
+        [
+            Loop("y1", "r1", Variable("u1", "-"), kp[0], ki[0], 1.0, *lim[0]),
+            Loop("y2", "r2", Variable("u2", "-"), kp[1], ki[1], 0.0, *lim[1]),
+        ],
+        0.5,
+    )
 
 
 def test_one_tick_follows_the_parallel_sampled_law():
@@ -60,12 +63,20 @@ def test_conditional_integration_holds_the_integrator_at_a_limit():
 def test_equals_two_siso_pid_loops_in_closed_loop():
     """Oracle: an independent wiring of the same law, two SISO :class:`PID` controllers, on a 2×2 plant."""
     A = np.array([[-0.5, 0.1], [0.2, -0.8]])
-    plant = LinearPlant(A, np.eye(2), np.eye(2), states=[("y1", "-"), ("y2", "-")],
-                        inputs=[("u1", "-"), ("u2", "-")], outputs=[("m1", "-"), ("m2", "-")])
+    plant = LinearPlant(
+        A,
+        np.eye(2),
+        np.eye(2),
+        states=[("y1", "-"), ("y2", "-")],
+        inputs=[("u1", "-"), ("u2", "-")],
+        outputs=[("m1", "-"), ("m2", "-")],
+    )
     sc = Scenario(20.0, {"r1": Step(1.0, 0.0, 3.0), "r2": Step(5.0, 0.0, -0.5)})
     mimo = _ctrl(kp=(0.8, 0.6), ki=(0.4, 0.3), lim=((-1.0, 2.0), (-2.0, 2.0)))
-    sisos = [PID("y1", "r1", Variable("u1", "-"), 0.5, kp=0.8, ki=0.4, u0=1.0, u_min=-1.0, u_max=2.0),
-             PID("y2", "r2", Variable("u2", "-"), 0.5, kp=0.6, ki=0.3, u0=0.0, u_min=-2.0, u_max=2.0)]
+    sisos = [
+        PID("y1", "r1", Variable("u1", "-"), 0.5, kp=0.8, ki=0.4, u0=1.0, u_min=-1.0, u_max=2.0),
+        PID("y2", "r2", Variable("u2", "-"), 0.5, kp=0.6, ki=0.3, u0=0.0, u_min=-2.0, u_max=2.0),
+    ]
     a = simulate(plant, mimo, sc)
     b = simulate(plant, sisos, sc)
     for col in ("y1 [-]", "y2 [-]", "u1 [-]", "u2 [-]"):

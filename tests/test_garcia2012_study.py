@@ -21,8 +21,15 @@ def test_writes_comparison_report_and_figures(result):
     """Oracle: the study contract (comparison.csv columns, report.md, Figs. 1, 2, 5, 6 in quick mode)."""
     d = result["dir"]
     names = {p.name for p in d.iterdir()}
-    assert {"comparison.csv", "report.md", "summary.json", "fig1_structure1_outputs.png",
-            "fig2_structure1_inputs.png", "fig5_op_h2.png", "fig6_op_co.png"} <= names
+    assert {
+        "comparison.csv",
+        "report.md",
+        "summary.json",
+        "fig1_structure1_outputs.png",
+        "fig2_structure1_inputs.png",
+        "fig5_op_h2.png",
+        "fig6_op_co.png",
+    } <= names
     with open(d / "comparison.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert list(rows[0]) == ["quantity", "unit", "published", "reproduced", "rel_error", "source", "note"]

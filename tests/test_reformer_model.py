@@ -80,9 +80,11 @@ def test_declared_block_structure_covers_the_jacobian(plant):
     for b in range(len(sizes)):
         for c in (b, b - 1, far[b]):
             if c >= 0:
-                allowed[off[b]:off[b + 1], off[c]:off[c + 1]] = True
+                allowed[off[b] : off[b + 1], off[c] : off[c + 1]] = True
     assert not np.any((J != 0) & ~allowed)
-    assert np.any(J[off[2 * 15 + 3]:off[2 * 15 + 4], off[2 * 15 - 1]:off[2 * 15]] != 0)  # the S3 passthrough
+    assert np.any(
+        J[off[2 * 15 + 3] : off[2 * 15 + 4], off[2 * 15 - 1] : off[2 * 15]] != 0
+    )  # the S3 passthrough
 
 
 def test_bad_structure_raises():

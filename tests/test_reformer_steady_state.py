@@ -48,11 +48,12 @@ def test_atoms_close_and_residual_vanishes(plant):
         a_out = np.asarray(pl.atoms(X[2, -1, :7]))
         np.testing.assert_allclose(a_in, [2.680e-3, 2.446e-2, 9.550e-3], rtol=1e-12)
         assert np.max(np.abs(a_out - a_in) / a_in) < 1e-12
-        f = np.asarray(jax.jit(lambda *a: pl.f(*a))(0.0, x, u, p))
+        f = np.asarray(jax.jit(lambda *a, pl=pl: pl.f(*a))(0.0, x, u, p))
         assert np.max(np.abs(f)) < 1e-12
         T = np.asarray(X[..., 7])
-        np.testing.assert_allclose([T[0].min(), T[0].max(), T[1].min(), T[1].max()],
-                                   [609.4, 644.3, 623.0, 673.4], atol=0.06)
+        np.testing.assert_allclose(
+            [T[0].min(), T[0].max(), T[1].min(), T[1].max()], [609.4, 644.3, 623.0, 673.4], atol=0.06
+        )
 
 
 def test_layouts_identical(plant):
@@ -78,11 +79,18 @@ def test_gain_matrix_rga_cn_mri(outlet, plant):
     """Oracle: spec §11 tables (scaled central differences h = 0.01; RGA, CN, MRI of structures 1-5)."""
     u0 = np.asarray(plant.params["u_nom"])
     G = finite_difference_gains(lambda u: outlet(u)[0, [3, 4]], u0, h=0.01)
-    expected = [[0.8458, 0.1204, -0.0017, -0.0759, 0.0163, -0.0654],
-                [2.3754, -1.2468, -0.0020, -0.1112, 1.5519, 3.1210]]
+    expected = [
+        [0.8458, 0.1204, -0.0017, -0.0759, 0.0163, -0.0654],
+        [2.3754, -1.2468, -0.0020, -0.1112, 1.5519, 3.1210],
+    ]
     np.testing.assert_allclose(G, expected, atol=6e-4)
-    table = {1: (0, 1, 0.787, 5.74, 0.483), 2: (0, 4, 1.030, 6.73, 0.435), 3: (1, 4, 0.902, 19.1, 0.104),
-             4: (2, 4, 1.013, 928.0, 0.0017), 5: (3, 4, 1.016, 20.9, 0.075)}
+    table = {
+        1: (0, 1, 0.787, 5.74, 0.483),
+        2: (0, 4, 1.030, 6.73, 0.435),
+        3: (1, 4, 0.902, 19.1, 0.104),
+        4: (2, 4, 1.013, 928.0, 0.0017),
+        5: (3, 4, 1.016, 20.9, 0.075),
+    }
     for s, (i, j, lam, cn, m) in table.items():
         S = G[:, [i, j]]
         assert rga(S)[0, 0] == pytest.approx(lam, abs=6e-3), s

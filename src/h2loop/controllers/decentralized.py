@@ -66,10 +66,15 @@ class Loop:
             if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
                 raise ParameterError(f"loop {self.measurement}: {name}", v, "a finite number")
         if not self.u_min < self.u_max:
-            raise ParameterError(f"loop {self.measurement}: u_min", self.u_min, f"below u_max = {self.u_max:g}")
+            raise ParameterError(
+                f"loop {self.measurement}: u_min", self.u_min, f"below u_max = {self.u_max:g}"
+            )
         if not self.u_min <= self.u_nom <= self.u_max:
-            raise ParameterError(f"loop {self.measurement}: u_nom", self.u_nom,
-                                 f"[{self.u_min:g}, {self.u_max:g}] (the actuator limits)")
+            raise ParameterError(
+                f"loop {self.measurement}: u_nom",
+                self.u_nom,
+                f"[{self.u_min:g}, {self.u_max:g}] (the actuator limits)",
+            )
 
 
 class DecentralizedPI(AbstractController):
@@ -105,8 +110,16 @@ class DecentralizedPI(AbstractController):
             raise ParameterError("loops", [v.name for v in outs], "loops writing distinct inputs")
         n = len(loops)
         arr = lambda key: jnp.asarray([float(getattr(lp, key)) for lp in loops])  # noqa: E731
-        self.params = {"kp": arr("kp"), "ki": arr("ki"), "u0": arr("u_nom"), "u_min": arr("u_min"),
-                       "u_max": arr("u_max"), "kd": jnp.zeros(n), "tf": jnp.zeros(n), "tt": jnp.ones(n)}
+        self.params = {
+            "kp": arr("kp"),
+            "ki": arr("ki"),
+            "u0": arr("u_nom"),
+            "u_min": arr("u_min"),
+            "u_max": arr("u_max"),
+            "kd": jnp.zeros(n),
+            "tf": jnp.zeros(n),
+            "tt": jnp.ones(n),
+        }
         self.sample_time = float(sample_time)
         self.outputs = outs
         self.measurements = tuple(lp.measurement for lp in loops)

@@ -34,12 +34,21 @@ import numpy as np
 
 from ..core.errors import ParameterError
 
-__all__ = ["BlockPattern", "block_pattern", "jacobian_blocks", "make_stepper", "block_rosenbrock_advance", "ROS3"]
+__all__ = [
+    "BlockPattern",
+    "block_pattern",
+    "jacobian_blocks",
+    "make_stepper",
+    "block_rosenbrock_advance",
+    "ROS3",
+]
 
 _G = 0.43586652150845899941601945119356
 ROS3 = {
     "gamma": _G,
-    "a21": 1.0, "a31": 1.0, "a32": 0.0,
+    "a21": 1.0,
+    "a31": 1.0,
+    "a32": 0.0,
     "c21": -0.10156171083877702091975600115545e1,
     "c31": 0.40759956452537699824805835358067e1,
     "c32": 0.92076794298330791242156818474003e1,
@@ -112,7 +121,7 @@ def block_pattern(plant, n: int) -> BlockPattern:
 def jacobian_blocks(f, t, x, pat: BlockPattern):
     """Diagonal, sub-diagonal and far blocks of ∂f/∂x at (t, x), each of shape (nb, m, m)."""
     S = jnp.asarray(pat.seeds)
-    Jc = jax.vmap(lambda v: jax.jvp(lambda z: f(t, z), (x,), (v,))[1])(S)      # (n_seeds, n)
+    Jc = jax.vmap(lambda v: jax.jvp(lambda z: f(t, z), (x,), (v,))[1])(S)  # (n_seeds, n)
     Jp = jnp.concatenate([Jc.T, jnp.zeros((1, Jc.shape[0]))], axis=0)[jnp.asarray(pat.pad_idx)]
     rowmask = jnp.asarray(pat.valid)[:, :, None]
 
@@ -120,8 +129,11 @@ def jacobian_blocks(f, t, x, pat: BlockPattern):
         blk = jnp.take_along_axis(Jp, jnp.asarray(cols)[:, None, :].repeat(pat.m, axis=1), axis=2)
         return jnp.where(rowmask & jnp.asarray(colmask)[:, None, :], blk, 0.0)
 
-    return (take(pat.cols_diag, pat.valid), take(pat.cols_sub, pat.mask_sub),
-            take(pat.cols_far, pat.mask_far))
+    return (
+        take(pat.cols_diag, pat.valid),
+        take(pat.cols_sub, pat.mask_sub),
+        take(pat.cols_far, pat.mask_far),
+    )
 
 
 def _factor(blocks, hg, pat: BlockPattern):
@@ -209,7 +221,9 @@ def block_rosenbrock_advance(plant, rtol: float, atol: float, max_steps: int):
             fac = jnp.where(ok, fac, jnp.minimum(fac, 1.0))
             t, y = jnp.where(ok, t + h, t), jnp.where(ok, y1, y)
             # the Jacobian is reused after a rejected step (same t, x); recomputed after an accepted one
-            blocks = jax.lax.cond(ok & (t < t1 - tol_t), lambda: jacobian_blocks(f, t, y, pat), lambda: blocks)
+            blocks = jax.lax.cond(
+                ok & (t < t1 - tol_t), lambda: jacobian_blocks(f, t, y, pat), lambda: blocks
+            )
             return (t, y, h * fac, i + 1, blocks)
 
         t0 = jnp.asarray(t0, float)

@@ -25,14 +25,21 @@ from ..systems import reformer as ref
 from . import garcia2012_figures as figs
 from . import garcia2012_runs as runs
 from .comparison import load_published, markdown_table, write_comparison
-from .garcia2012_report import claims, report_text, rows
+from .garcia2012_markdown import report_text
+from .garcia2012_report import claims, rows
 
 __all__ = ["reproduce", "STUDY"]
 
 STUDY = "garcia2012"
-NON_MANIPULATED = {s: tuple(n for n in runs.INPUT_NAMES if n not in ref.STRUCTURES[s]) for s in ref.STRUCTURES}
-OPS = {"OP1 (F_E +10 %)": "F_E", "OP2 (F_W +10 %)": "F_W", "OP3 (T_in +10 %)": "T_in",
-       "OP4 (T_F2 +10 %)": "T_F2"}
+NON_MANIPULATED = {
+    s: tuple(n for n in runs.INPUT_NAMES if n not in ref.STRUCTURES[s]) for s in ref.STRUCTURES
+}
+OPS = {
+    "OP1 (F_E +10 %)": "F_E",
+    "OP2 (F_W +10 %)": "F_W",
+    "OP3 (T_in +10 %)": "T_in",
+    "OP4 (T_F2 +10 %)": "T_F2",
+}
 
 
 def _scenario(s, quick):
@@ -60,11 +67,14 @@ def _disturbance_metrics(ctx, tr, s, times, duration):
         m = (t >= t0 - 1e-9) & (t < t1 - 1e-9)
         # deviation from the references, counted from its value when this step is applied (the previous
         # step may not have been rejected fully yet)
-        dev = {o: np.asarray(tr[f"{o} [mol/s]"])[m] / np.asarray(tr[f"{r} [-]"])[m] - 1
-               for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True)}
+        dev = {
+            o: np.asarray(tr[f"{o} [mol/s]"])[m] / np.asarray(tr[f"{r} [-]"])[m] - 1
+            for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True)
+        }
         dev = {o: d - d[0] for o, d in dev.items()}
         out[name] = {f"peak {o} [%]": float(100 * dev[o][np.argmax(np.abs(dev[o]))]) for o in dev} | {
-            f"end {o} [%]": float(100 * dev[o][-1]) for o in dev}
+            f"end {o} [%]": float(100 * dev[o][-1]) for o in dev
+        }
     return out
 
 
@@ -86,8 +96,11 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     res["structures"] = {}
     for s, names in ref.STRUCTURES.items():
         S = G[:, [runs.INPUT_NAMES.index(n) for n in names]]
-        res["structures"][s] = {"lambda11": float(rga(S)[0, 0]), "CN": float(condition_number(S)),
-                                "MRI": float(mri(S))}
+        res["structures"][s] = {
+            "lambda11": float(rga(S)[0, 0]),
+            "CN": float(condition_number(S)),
+            "MRI": float(mri(S)),
+        }
     X = ctx.plant.stage_arrays(ctx.plant.initial_state(ctx.plant.params))
     a_in = np.asarray(ctx.plant.atoms(np.array([ctx.u0[0], 0, ctx.u0[1], 0, 0, 0, 0.0])))
     res["atom_closure"] = float(np.max(np.abs(np.asarray(ctx.plant.atoms(X[2, -1, :7])) / a_in - 1)))
@@ -117,9 +130,11 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     res["reach"] = {}
     for s in ref.STRUCTURES:
         sc = ref.SETPOINT_SCENARIOS[s]
-        res["reach"][s] = {"published": runs.reachability(ctx, s, sc["H2"][1], sc["CO"][1], G),
-                           "CO only": runs.reachability(ctx, s, 0.0, sc["CO"][1], G),
-                           "10 %/10 %": runs.reachability(ctx, s, 0.10, 0.10, G)}
+        res["reach"][s] = {
+            "published": runs.reachability(ctx, s, sc["H2"][1], sc["CO"][1], G),
+            "CO only": runs.reachability(ctx, s, 0.0, sc["CO"][1], G),
+            "10 %/10 %": runs.reachability(ctx, s, 0.10, 0.10, G),
+        }
 
     say("closed loops: published and tuned gains, disturbances")
     traj, res["closed"], res["disturbance"] = {}, {}, {}
@@ -131,7 +146,8 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
             tr = runs.closed_loop(ctx, s, g, sc["duration"], _refs(sc))
             traj[s][label] = tr
             res["closed"].setdefault(s, {})[label] = {"gains": list(map(float, g))} | _setpoint_metrics(
-                ctx, tr, s, sc)
+                ctx, tr, s, sc
+            )
         times = [sc["duration"] * (0.1 + 0.2 * k) for k in range(4)]
         dist = {n: (tk, 1.0, 1.02) for n, tk in zip(NON_MANIPULATED[s], times, strict=True)}
         tr = runs.closed_loop(ctx, s, tuned[s], sc["duration"], dist=dist)
@@ -140,7 +156,7 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     say("structure 1 from OP1-OP4")
     sc = _scenario(1, quick)
     op_runs, res["ops"] = {"nominal": traj[1]["Table 3"]}, {}
-    for label, name in (list(OPS.items())[:1] if quick else OPS.items()):
+    for label, name in list(OPS.items())[:1] if quick else OPS.items():
         u_op = ctx.u0.copy()
         u_op[runs.INPUT_NAMES.index(name)] *= 1.10
         tr = runs.closed_loop(ctx, 1, ref.gains(ps, 1), sc["duration"], _refs(sc), u_op=u_op)
@@ -150,17 +166,41 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
 
     say("figures, comparison, report")
     u_nom = dict(zip(runs.INPUT_NAMES, ctx.u0, strict=True))
-    figures = [figs.outputs_figure(out / "fig1_structure1_outputs.png", traj[1],
-                                   "Fig. 1: structure 1, +10 % CO ref at 50 s, +10 % H2 ref at 400 s"),
-               figs.inputs_figure(out / "fig2_structure1_inputs.png", traj[1], ref.STRUCTURES[1], u_nom,
-                                  "Fig. 2: structure 1, manipulated variables")]
+    figures = [
+        figs.outputs_figure(
+            out / "fig1_structure1_outputs.png",
+            traj[1],
+            "Fig. 1: structure 1, +10 % CO ref at 50 s, +10 % H2 ref at 400 s",
+        ),
+        figs.inputs_figure(
+            out / "fig2_structure1_inputs.png",
+            traj[1],
+            ref.STRUCTURES[1],
+            u_nom,
+            "Fig. 2: structure 1, manipulated variables",
+        ),
+    ]
     if not quick:
-        figures.append(figs.outputs_figure(out / "fig3_structure2_outputs.png", traj[2],
-                                           "Fig. 3: structure 2, +1 % CO ref at 500 s, +1 % H2 ref at 7200 s"))
-        figures.append(figs.outputs_figure(out / "fig4_structure3_outputs.png", traj[3],
-                                           "Fig. 4: structure 3, +10 % CO ref at 50 s, +5 % H2 ref at 4000 s"))
-    figures.append(figs.op_figure(out / "fig5_op_h2.png", op_runs, "F_H2", "Fig. 5: structure 1 from OP1-OP4, F_H2"))
-    figures.append(figs.op_figure(out / "fig6_op_co.png", op_runs, "F_CO", "Fig. 6: structure 1 from OP1-OP4, F_CO"))
+        figures.append(
+            figs.outputs_figure(
+                out / "fig3_structure2_outputs.png",
+                traj[2],
+                "Fig. 3: structure 2, +1 % CO ref at 500 s, +1 % H2 ref at 7200 s",
+            )
+        )
+        figures.append(
+            figs.outputs_figure(
+                out / "fig4_structure3_outputs.png",
+                traj[3],
+                "Fig. 4: structure 3, +10 % CO ref at 50 s, +5 % H2 ref at 4000 s",
+            )
+        )
+    figures.append(
+        figs.op_figure(out / "fig5_op_h2.png", op_runs, "F_H2", "Fig. 5: structure 1 from OP1-OP4, F_H2")
+    )
+    figures.append(
+        figs.op_figure(out / "fig6_op_co.png", op_runs, "F_CO", "Fig. 6: structure 1 from OP1-OP4, F_CO")
+    )
 
     published = load_published(STUDY)
     table = rows(res, published)
@@ -170,8 +210,14 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     wall = time.perf_counter() - t_start
     res["wall time [s]"] = wall
     write_json(_jsonable(res), out / "summary.json")
-    return {"rows": table, "figures": [str(f) for f in figures], "wall_s": wall, "results": res,
-            "report": str(out / "report.md"), "comparison": str(out / "comparison.csv")}
+    return {
+        "rows": table,
+        "figures": [str(f) for f in figures],
+        "wall_s": wall,
+        "results": res,
+        "report": str(out / "report.md"),
+        "comparison": str(out / "comparison.csv"),
+    }
 
 
 def _jsonable(v):

@@ -44,8 +44,12 @@ def inputs_figure(path, runs: dict, names, u_nom: dict, title: str):
     for k, (label, tr) in enumerate(runs.items()):
         for ax, n in zip(axes, names, strict=True):
             unit = "mol/s" if n.startswith("F") else "K"
-            ax.plot(tr.t, 100 * (np.asarray(tr[f"{n} [{unit}]"]) / u_nom[n] - 1), "-" if k == 0 else "--",
-                    label=label)
+            ax.plot(
+                tr.t,
+                100 * (np.asarray(tr[f"{n} [{unit}]"]) / u_nom[n] - 1),
+                "-" if k == 0 else "--",
+                label=label,
+            )
             ax.set_ylabel(f"{n} [% of nominal]")
     axes[-1].set_xlabel("time [s]")
     axes[0].legend(fontsize=8)

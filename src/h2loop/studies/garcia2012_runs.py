@@ -21,8 +21,17 @@ from ..models.reformer.reactor import INPUTS
 from ..sim import simulate
 from ..systems import reformer as ref
 
-__all__ = ["Context", "context", "reachability", "open_loop_step", "tune", "closed_loop", "change_metrics",
-           "INPUT_NAMES", "OUTPUT_NAMES"]
+__all__ = [
+    "Context",
+    "context",
+    "reachability",
+    "open_loop_step",
+    "tune",
+    "closed_loop",
+    "change_metrics",
+    "INPUT_NAMES",
+    "OUTPUT_NAMES",
+]
 
 INPUT_NAMES = tuple(v.name for v in INPUTS)
 OUTPUT_NAMES = ("F_H2", "F_CO")
@@ -70,8 +79,9 @@ def reachability(ctx: Context, structure: int, d_h2: float, d_co: float, G=None,
     lim = [ref.limits(ctx.params, n) for n in names]
     lo = np.array([a for a, _ in lim]) / ctx.u0[idx] - 1
     hi = np.array([b for _, b in lim]) / ctx.u0[idx] - 1
-    phys_lo = np.array([-0.9 if n.startswith("F") else 400.0 / ctx.u0[i] - 1 for n, i in zip(names, idx)])
-    phys_hi = np.array([2.0 if n.startswith("F") else 900.0 / ctx.u0[i] - 1 for n, i in zip(names, idx)])
+    pairs = list(zip(names, idx, strict=True))
+    phys_lo = np.array([-0.9 if n.startswith("F") else 400.0 / ctx.u0[i] - 1 for n, i in pairs])
+    phys_hi = np.array([2.0 if n.startswith("F") else 900.0 / ctx.u0[i] - 1 for n, i in pairs])
     z = np.zeros(2)  # relative moves of the two inputs
     ok = False
     eps = 1e-4
@@ -96,9 +106,17 @@ def reachability(ctx: Context, structure: int, d_h2: float, d_co: float, G=None,
     if G is not None:
         linear = (100 * np.linalg.solve(np.asarray(G)[:, idx], np.array([d_h2, d_co]))).tolist()
     inside = bool(ok and np.all(z >= lo - 1e-12) and np.all(z <= hi + 1e-12))
-    return {"structure": structure, "inputs": names, "d_H2 [%]": 100 * d_h2, "d_CO [%]": 100 * d_co,
-            "converged": ok, "moves [%]": (100 * z).tolist() if ok else None, "linear moves [%]": linear,
-            "within_limits": inside, "limits [%]": [(100 * lo).tolist(), (100 * hi).tolist()]}
+    return {
+        "structure": structure,
+        "inputs": names,
+        "d_H2 [%]": 100 * d_h2,
+        "d_CO [%]": 100 * d_co,
+        "converged": ok,
+        "moves [%]": (100 * z).tolist() if ok else None,
+        "linear moves [%]": linear,
+        "within_limits": inside,
+        "limits [%]": [(100 * lo).tolist(), (100 * hi).tolist()],
+    }
 
 
 def _signals(ctx, structure, refs, dist):
@@ -115,8 +133,10 @@ def _signals(ctx, structure, refs, dist):
 
 def open_loop_step(ctx: Context, name: str, rel: float, duration: float):
     """Open-loop response (t, F_H2, F_CO) to a step ``rel`` of input ``name`` at t = 0 from nominal."""
-    sig = {n: Steps([-1.0, 0.0], [ctx.u0[i], ctx.u0[i] * (1 + rel * (n == name))])
-           for i, n in enumerate(INPUT_NAMES)}
+    sig = {
+        n: Steps([-1.0, 0.0], [ctx.u0[i], ctx.u0[i] * (1 + rel * (n == name))])
+        for i, n in enumerate(INPUT_NAMES)
+    }
     tr = simulate(ctx.plant, None, Scenario(duration, sig, solver=SOLVER, tick=1.0))
     return tr.t, np.asarray(tr["F_H2 [mol/s]"]), np.asarray(tr["F_CO [mol/s]"])
 
@@ -172,12 +192,15 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
         y0 = ctx.steady(u_op)[0]
     sub = dataclasses.replace(ctx, y0=y0, u0=ctx.u0 if u_op is None else u_op)
     sig = _signals(sub, structure, refs, dist or {})
-    tr = simulate(ctx.plant, ctrl, Scenario(duration, sig, solver=SOLVER), plant_params=pp, controller_params=cp)
+    tr = simulate(
+        ctx.plant, ctrl, Scenario(duration, sig, solver=SOLVER), plant_params=pp, controller_params=cp
+    )
     return tr
 
 
-def change_metrics(ctx: Context, tr, structure: int, t_change: float, t_end: float, which: int,
-                   y0=None, u_nom=None) -> dict:
+def change_metrics(
+    ctx: Context, tr, structure: int, t_change: float, t_end: float, which: int, y0=None, u_nom=None
+) -> dict:
     """Settling time, overshoot and input moves after a set-point change of loop ``which`` (0 H2, 1 CO).
 
     Settling: both outputs within ``0.02 |Δr/r|`` (relative) of their references for good, counted from
@@ -215,5 +238,11 @@ def change_metrics(ctx: Context, tr, structure: int, t_change: float, t_end: flo
         lo, hi = ref.limits(ctx.params, n)
         lo, hi = lo * u_nom[i] / ctx.u0[i], hi * u_nom[i] / ctx.u0[i]
         sat[n] = bool(u[-1] <= lo * (1 + 1e-9) or u[-1] >= hi * (1 - 1e-9))
-    return {"settling [s]": ts, "overshoot [%]": over, "moves [%]": moves, "saturated": sat,
-            "final error [%]": float(100 * np.max(err[-1:])), "change [%]": 100 * (r_after / r_before - 1)}
+    return {
+        "settling [s]": ts,
+        "overshoot [%]": over,
+        "moves [%]": moves,
+        "saturated": sat,
+        "final error [%]": float(100 * np.max(err[-1:])),
+        "change [%]": 100 * (r_after / r_before - 1),
+    }

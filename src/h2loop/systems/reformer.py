@@ -31,11 +31,26 @@ from ..models.reformer import ReformerPlant
 from ..models.reformer.reactor import INPUTS
 from .base import System
 
-__all__ = ["build", "plant_params", "make_plant", "make_controller", "gains", "limits", "STRUCTURES",
-           "SETPOINT_SCENARIOS", "REFERENCES", "nominal_outputs"]
+__all__ = [
+    "build",
+    "plant_params",
+    "make_plant",
+    "make_controller",
+    "gains",
+    "limits",
+    "STRUCTURES",
+    "SETPOINT_SCENARIOS",
+    "REFERENCES",
+    "nominal_outputs",
+]
 
-STRUCTURES = {1: ("F_E", "F_W"), 2: ("F_E", "T_F2"), 3: ("F_W", "T_F2"), 4: ("T_in", "T_F2"),
-              5: ("T_F1", "T_F2")}
+STRUCTURES = {
+    1: ("F_E", "F_W"),
+    2: ("F_E", "T_F2"),
+    3: ("F_W", "T_F2"),
+    4: ("T_in", "T_F2"),
+    5: ("T_F1", "T_F2"),
+}
 """Table 1: the manipulated inputs of loop 1 (→ F_H2) and loop 2 (→ F_CO) of each structure."""
 
 REFERENCES = ("F_H2 setpoint", "F_CO setpoint")
@@ -57,10 +72,16 @@ def plant_params(params) -> dict:
     """The plant's parameter pytree (SI units) from a ``garcia2012``-style parameter set."""
     g = params.__getitem__
     return {
-        "P": g("plant.pressure"), "R": g("plant.gas_constant"), "D": g("plant.tube_diameter"),
-        "L": np.asarray(g("plant.stage_length"), float), "eps": g("plant.open_fraction"),
-        "rho_b": g("plant.bulk_density"), "c_s": g("plant.solid_heat_capacity"),
-        "f_solid": g("plant.solid_fraction"), "U": g("plant.wall_heat_transfer"), "T_ref": g("plant.T_ref"),
+        "P": g("plant.pressure"),
+        "R": g("plant.gas_constant"),
+        "D": g("plant.tube_diameter"),
+        "L": np.asarray(g("plant.stage_length"), float),
+        "eps": g("plant.open_fraction"),
+        "rho_b": g("plant.bulk_density"),
+        "c_s": g("plant.solid_heat_capacity"),
+        "f_solid": g("plant.solid_fraction"),
+        "U": g("plant.wall_heat_transfer"),
+        "T_ref": g("plant.T_ref"),
         "k_ref": np.asarray([g(f"plant.k_ref.S{s}") for s in (1, 2, 3)], float),
         "E": np.asarray([g(f"plant.E.S{s}") for s in (1, 2, 3)], float),
         "u_nom": np.asarray([g(f"plant.nominal.{n}") for n in _INPUT_NAMES], float),
@@ -77,8 +98,9 @@ def gains(params, structure: int | None = None) -> tuple[float, float, float, fl
     s = int(params["controller.structure"]) if structure is None else int(structure)
     row = list(params["controller.table3"][s - 1])
     keys = ("controller.kp1", "controller.ki1", "controller.kp2", "controller.ki2")
-    return tuple(float(params[k]) if params.parameter(k).tag == "user" else float(row[i])
-                 for i, k in enumerate(keys))
+    return tuple(
+        float(params[k]) if params.parameter(k).tag == "user" else float(row[i]) for i, k in enumerate(keys)
+    )
 
 
 def limits(params, name: str) -> tuple[float, float]:
@@ -99,11 +121,14 @@ def make_controller(params, structure: int | None = None, gain_values=None) -> D
     kp1, ki1, kp2, ki2 = gains(params, s) if gain_values is None else gain_values
     units = {v.name: v for v in INPUTS}
     loops = []
-    for (name, meas, ref, kp, ki) in ((STRUCTURES[s][0], "F_H2", REFERENCES[0], kp1, ki1),
-                                      (STRUCTURES[s][1], "F_CO", REFERENCES[1], kp2, ki2)):
+    for name, meas, ref, kp, ki in (
+        (STRUCTURES[s][0], "F_H2", REFERENCES[0], kp1, ki1),
+        (STRUCTURES[s][1], "F_CO", REFERENCES[1], kp2, ki2),
+    ):
         lo, hi = limits(params, name)
-        loops.append(Loop(meas, ref, units[name], float(kp), float(ki),
-                          float(params[f"plant.nominal.{name}"]), lo, hi))
+        loops.append(
+            Loop(meas, ref, units[name], float(kp), float(ki), float(params[f"plant.nominal.{name}"]), lo, hi)
+        )
     return DecentralizedPI(loops, float(params["controller.sample_time"]))
 
 
@@ -135,7 +160,8 @@ def build(params) -> System:
         if name not in STRUCTURES[s]:
             signals[name] = Constant(float(params[f"plant.nominal.{name}"]))
     overview = ("F_H2 [mol/s]", "F_H2 setpoint [-]", "F_CO [mol/s]", "F_CO setpoint [-]") + tuple(
-        f"{n} [{'mol/s' if n.startswith('F') else 'K'}]" for n in STRUCTURES[s])
+        f"{n} [{'mol/s' if n.startswith('F') else 'K'}]" for n in STRUCTURES[s]
+    )
     return System(plant, (ctrl,), signals, overview=overview, summarize=_summary)
 
 

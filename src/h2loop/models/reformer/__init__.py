@@ -1,4 +1,4 @@
-"""The three-stage low-temperature ethanol steam reformer (García et al. 2012; reference spec ``reformer.md``).
+"""The three-stage low-temperature ethanol steam reformer (García et al. 2012; spec ``reformer.md``).
 
 Modules: :mod:`.thermo` (Cp, h, s, ΔH, K), :mod:`.kinetics` (rate laws), :mod:`.balances` (node balances),
 :mod:`.layout` (state layouts 285/360), :mod:`.reactor` (the plant), :mod:`.steady_state` (node marching).

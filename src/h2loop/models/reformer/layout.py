@@ -40,7 +40,7 @@ def unpack(x, layout: str, N: int):
     out, off = [], 0
     for s, idx in enumerate(tr):
         n = len(idx)
-        part = x[off:off + N * n].reshape(N, n)
+        part = x[off : off + N * n].reshape(N, n)
         off += N * n
         if n == 8:
             full = part

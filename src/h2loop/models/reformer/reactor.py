@@ -7,9 +7,9 @@ states in layout ``"285"``, 360 in ``"360"``); the node balances are in :mod:`.b
 in :mod:`.layout`.
 
 Inputs (Table 2 of García et al. 2012 nominal in brackets): ``F_E`` ethanol feed [1.34e-3 mol/s], ``F_W``
-water feed [8.21e-3 mol/s], ``T_in`` feed gas temperature T_gas,e [648 K], ``T_F1``, ``T_F2``, ``T_F3`` furnace
-temperatures [648, 678, 613 K]. Boundary: stage-1 inlet ``F = (F_E, 0, F_W, 0, 0, 0, 0)``, ``T = T_in``;
-later stages start from the previous stage's last node.
+water feed [8.21e-3 mol/s], ``T_in`` feed gas temperature T_gas,e [648 K], ``T_F1``, ``T_F2``, ``T_F3``
+furnace temperatures [648, 678, 613 K]. Boundary: stage-1 inlet ``F = (F_E, 0, F_W, 0, 0, 0, 0)``,
+``T = T_in``; later stages start from the previous stage's last node.
 
 Outputs: the outlet flows ``F_H2``, ``F_CO`` (the controlled variables), ``F_CO2``, ``F_CH4``, ``F_H2O``,
 ``F_EtOH``, ``F_AcH`` [mol/s], the outlet temperature ``T_out`` [K] and the H2 yield [mol H2 / mol EtOH].
@@ -32,13 +32,25 @@ from .balances import node_balances
 
 __all__ = ["ReformerPlant", "INPUTS", "OUTPUTS", "PARAM_KEYS"]
 
-INPUTS = variables(("F_E", "mol/s", "ethanol feed"), ("F_W", "mol/s", "water feed"),
-                   ("T_in", "K", "feed gas temperature T_gas,e"), ("T_F1", "K", "furnace temperature of S1"),
-                   ("T_F2", "K", "furnace temperature of S2"), ("T_F3", "K", "furnace temperature of S3"))
-OUTPUTS = variables(("F_H2", "mol/s", "outlet H2 flow"), ("F_CO", "mol/s", "outlet CO flow"),
-                    ("F_CO2", "mol/s"), ("F_CH4", "mol/s"), ("F_H2O", "mol/s"), ("F_EtOH", "mol/s"),
-                    ("F_AcH", "mol/s"), ("T_out", "K", "outlet temperature"),
-                    ("H2 yield", "-", "mol H2 per mol ethanol fed"))
+INPUTS = variables(
+    ("F_E", "mol/s", "ethanol feed"),
+    ("F_W", "mol/s", "water feed"),
+    ("T_in", "K", "feed gas temperature T_gas,e"),
+    ("T_F1", "K", "furnace temperature of S1"),
+    ("T_F2", "K", "furnace temperature of S2"),
+    ("T_F3", "K", "furnace temperature of S3"),
+)
+OUTPUTS = variables(
+    ("F_H2", "mol/s", "outlet H2 flow"),
+    ("F_CO", "mol/s", "outlet CO flow"),
+    ("F_CO2", "mol/s"),
+    ("F_CH4", "mol/s"),
+    ("F_H2O", "mol/s"),
+    ("F_EtOH", "mol/s"),
+    ("F_AcH", "mol/s"),
+    ("T_out", "K", "outlet temperature"),
+    ("H2 yield", "-", "mol H2 per mol ethanol fed"),
+)
 
 PARAM_KEYS = ("P", "R", "D", "L", "eps", "rho_b", "c_s", "f_solid", "U", "T_ref", "k_ref", "E", "u_nom")
 """Keys of the parameter pytree: pressure [Pa], gas constant [J/mol/K], tube diameter [m], stage lengths (3,)
@@ -148,5 +160,3 @@ class ReformerPlant(AbstractPlant):
 
     def __repr__(self):
         return f"ReformerPlant(nodes={self.nodes}, layout={self.layout!r}, states={len(self.states)})"
-
-

@@ -2,11 +2,11 @@
 
 With backward differences node k depends only on node k−1, so the steady state ``f(x) = 0`` splits into
 3N small problems solved in flow order (the stages form one chain of 3N nodes): for each node, the eight
-balances of :mod:`.balances` ``b_F(F_k, T_k; F_{k−1}, T_{k−1}) = 0`` and ``b_T(...) = 0`` are solved for ``(F_k, T_k)`` by Newton's method
-(exact 8 × 8 Jacobian by ``jax.jacfwd``), starting from the upstream node. Residuals are scaled (species by
-Δz / ΣF_feed, energy by Δz A / (ΣF Cp · 1000 K)) and each node is converged to a scaled residual of
-1e-14, so the atom balances close to rounding (spec §13.5). Each node is a step of one ``lax.scan``;
-the whole march is jit-compiled (2 ms at N = 15 after compile).
+balances of :mod:`.balances` ``b_F(F_k, T_k; F_{k−1}, T_{k−1}) = 0`` and ``b_T(...) = 0`` are solved for
+``(F_k, T_k)`` by Newton's method (exact 8 × 8 Jacobian by ``jax.jacfwd``), starting from the upstream
+node. Residuals are scaled (species by Δz / ΣF_feed, energy by Δz A / (ΣF Cp · 1000 K)) and each node is
+converged to a scaled residual of 1e-14, so the atom balances close to rounding (spec §13.5). Each node is
+a step of one ``lax.scan``; the whole march is jit-compiled (2 ms at N = 15 after compile).
 """
 
 from __future__ import annotations

@@ -5,9 +5,9 @@ Species order everywhere (the global order of the reformer spec §7): EtOH, AcH,
 - ``Cp_i(T) = a + bT + cT² + dT³ + eT⁴``  [J mol⁻¹ K⁻¹]  (spec §5, from the group's public code S4/S5)
 - ``h_i(T) = ΔHf_i + ∫_298.15^T Cp_i dT``  [J mol⁻¹]
 - ``s_i(T) = (ΔHf_i − ΔGf_i)/298.15 + ∫_298.15^T Cp_i/T dT``  [J mol⁻¹ K⁻¹]
-- ``ΔH_j = Σ_i ν_ij h_i``, ``ΔG_j = Σ_i ν_ij (h_i − T s_i)``, ``K_j = exp(−ΔG_j / (R T))`` with partial pressures
-  in bar (spec §5). All integrals are closed-form polynomials, so every function is a pure ``jax.numpy``
-  expression (jit/vmap/grad-able).
+- ``ΔH_j = Σ_i ν_ij h_i``, ``ΔG_j = Σ_i ν_ij (h_i − T s_i)``, ``K_j = exp(−ΔG_j / (R T))`` with partial
+  pressures in bar (spec §5). All integrals are closed-form polynomials, so every function is a pure
+  ``jax.numpy`` expression (jit/vmap/grad-able).
 """
 
 from __future__ import annotations
@@ -15,8 +15,20 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
-__all__ = ["SPECIES", "NU", "ATOMS", "CP_COEFFS", "HF298", "GF298", "T0", "cp", "enthalpy", "entropy",
-           "reaction_enthalpy", "equilibrium_constant"]
+__all__ = [
+    "SPECIES",
+    "NU",
+    "ATOMS",
+    "CP_COEFFS",
+    "HF298",
+    "GF298",
+    "T0",
+    "cp",
+    "enthalpy",
+    "entropy",
+    "reaction_enthalpy",
+    "equilibrium_constant",
+]
 
 SPECIES = ("EtOH", "AcH", "H2O", "H2", "CO", "CO2", "CH4")
 """Species names in the global order."""
@@ -24,15 +36,17 @@ SPECIES = ("EtOH", "AcH", "H2O", "H2", "CO", "CO2", "CH4")
 T0 = 298.15
 """Reference temperature of the formation data [K]."""
 
-CP_COEFFS = np.array([
-    [1.7690e1, 1.4953e-1, 8.9481e-5, -1.9738e-7, 8.3175e-11],
-    [2.4528e1, 7.6013e-2, 1.3625e-4, -1.9994e-7, 7.5955e-11],
-    [3.4047e1, -9.6506e-3, 3.2998e-5, -2.0447e-8, 4.3023e-12],
-    [1.7639e1, 6.7005e-2, -1.3148e-4, 1.0588e-7, -2.9180e-11],
-    [2.9006e1, 2.4923e-3, -1.8644e-5, 4.7989e-8, -2.8726e-11],
-    [1.9022e1, 7.9629e-2, -7.3706e-5, 3.7457e-8, -8.1330e-12],
-    [3.8387e1, -7.3663e-2, 2.9098e-4, -2.6384e-7, 8.0067e-11],
-])
+CP_COEFFS = np.array(
+    [
+        [1.7690e1, 1.4953e-1, 8.9481e-5, -1.9738e-7, 8.3175e-11],
+        [2.4528e1, 7.6013e-2, 1.3625e-4, -1.9994e-7, 7.5955e-11],
+        [3.4047e1, -9.6506e-3, 3.2998e-5, -2.0447e-8, 4.3023e-12],
+        [1.7639e1, 6.7005e-2, -1.3148e-4, 1.0588e-7, -2.9180e-11],
+        [2.9006e1, 2.4923e-3, -1.8644e-5, 4.7989e-8, -2.8726e-11],
+        [1.9022e1, 7.9629e-2, -7.3706e-5, 3.7457e-8, -8.1330e-12],
+        [3.8387e1, -7.3663e-2, 2.9098e-4, -2.6384e-7, 8.0067e-11],
+    ]
+)
 """Cp polynomial coefficients (a, b, c, d, e) per species, spec §5 table [J/mol/K, T in K]."""
 
 HF298 = np.array([-234.95, -166.20, -241.826, 0.0, -110.525, -393.509, -74.873]) * 1e3
@@ -41,22 +55,28 @@ HF298 = np.array([-234.95, -166.20, -241.826, 0.0, -110.525, -393.509, -74.873])
 GF298 = np.array([-167.85, -133.00, -228.582, 0.0, -137.168, -394.359, -50.768]) * 1e3
 """Standard Gibbs energies of formation at 298.15 K [J/mol] (spec §5)."""
 
-NU = np.array([
-    [-1, 0, 0, 0],
-    [1, -1, -1, 0],
-    [0, -3, 0, -1],
-    [1, 5, 0, 1],
-    [0, 0, 1, -1],
-    [0, 2, 0, 1],
-    [0, 0, 1, 0],
-], dtype=float)
+NU = np.array(
+    [
+        [-1, 0, 0, 0],
+        [1, -1, -1, 0],
+        [0, -3, 0, -1],
+        [1, 5, 0, 1],
+        [0, 0, 1, -1],
+        [0, 2, 0, 1],
+        [0, 0, 1, 0],
+    ],
+    dtype=float,
+)
 """Stoichiometric matrix ν (7 species × 4 reactions R1..R4), spec §4."""
 
-ATOMS = np.array([
-    [2, 2, 0, 0, 1, 1, 1],   # C
-    [6, 4, 2, 2, 0, 0, 4],   # H
-    [1, 1, 1, 0, 1, 2, 0],   # O
-], dtype=float)
+ATOMS = np.array(
+    [
+        [2, 2, 0, 0, 1, 1, 1],  # C
+        [6, 4, 2, 2, 0, 0, 4],  # H
+        [1, 1, 1, 0, 1, 2, 0],  # O
+    ],
+    dtype=float,
+)
 """Atoms (C, H, O) per molecule of each species; ``ATOMS @ NU == 0`` (every reaction balanced)."""
 
 
