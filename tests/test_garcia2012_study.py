@@ -61,3 +61,19 @@ def test_structure1_closed_loop_and_reachability(result):
     assert res["structures"][1]["CN"] == pytest.approx(5.74, abs=0.01)
     verdicts = {c[0]: c[1] for c in res["claims"]}
     assert verdicts["Structure 1 needs F_E +17 % and F_W −6 % (Fig. 2)"] == "refuted"
+
+
+@pytest.mark.slow
+def test_full_study_claims(tmp_path):
+    """Oracle: seed sections 4-6 (structure 1 ≈ 200 s and fastest; structure 2 over 2000 s; OP2 lowest
+    overshoot) and spec §15 (structures 3-5 not reachable), on the full-length scenarios."""
+    r = garcia2012.reproduce(tmp_path, quick=False)
+    verdicts = {c[0]: c[1] for c in r["results"]["claims"]}
+    assert verdicts["Structure 1 settles in about 200 s (Fig. 1)"] == "confirmed"
+    assert verdicts["Structure 1 is the fastest"] == "confirmed"
+    assert verdicts["Structure 2 needs more than 2000 s (Fig. 3)"] == "confirmed"
+    assert verdicts["OP2 has the lowest overshoot (Figs. 5-6)"] == "confirmed"
+    assert {p.name for p in (tmp_path / "garcia2012").glob("fig*.png")} >= {
+        "fig3_structure2_outputs.png",
+        "fig4_structure3_outputs.png",
+    }

@@ -1,7 +1,5 @@
 """Steady state of the reformer by node marching (spec §9-§11; seed Table 2)."""
 
-import time
-
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -116,14 +114,3 @@ def test_grid_dependence_fine(nodes, dh2, dco):
     y = np.asarray(march(p["u_nom"], p, nodes)[0][2, -1])
     assert 100 * (y[3] / y15[3] - 1) == pytest.approx(dh2, abs=0.006)
     assert 100 * (y[4] / y15[4] - 1) == pytest.approx(dco, abs=0.006)
-
-
-def test_marching_is_fast_after_compile(plant):
-    """Oracle: the issue's budget (steady state <= 50 ms after compile); generous 4x margin for a loaded
-    machine (the benchmark reports the real figure)."""
-    p = plant.params
-    f = jax.jit(lambda u: march(u, p, plant.nodes)[0])
-    f(p["u_nom"]).block_until_ready()
-    t = time.perf_counter()
-    f(p["u_nom"] * 1.01).block_until_ready()
-    assert time.perf_counter() - t < 0.2

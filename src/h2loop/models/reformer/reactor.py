@@ -143,11 +143,6 @@ class ReformerPlant(AbstractPlant):
         """
         return lay.block_structure(self.layout, self.nodes)
 
-    def state_scale(self, p):
-        """Typical magnitude of every state: flows the total nominal feed [mol/s], temperatures 1 K."""
-        is_T = jnp.asarray([v.unit == "K" for v in self.states])
-        return jnp.where(is_T, 1.0, p["u_nom"][0] + p["u_nom"][1])
-
     def stage_arrays(self, x):
         """The full (3, N, 8) stage arrays of a state vector (passthrough filled in)."""
         return lay.unpack(x, self.layout, self.nodes)
