@@ -2,8 +2,9 @@
 
 Workloads (reference specification, section 2):
 
-- the 120 s slope staircase with PI speed control, RK4 at 1 ms, 12,001 logged samples: compile time (first
-  call minus a later one) apart from run time (best later call); targets 45 ms run, 1 s compile;
+- the 120 s slope staircase with PI speed control, RK4 at 1 ms, 12,001 logged samples, including the derived
+  output columns (stack current and power, propulsion force, flows; ``System.postprocess``): compile time
+  (first call minus a later one) apart from run time (best later call); targets 45 ms run, 1 s compile;
 - the 1000-design sweep, a 40 × 25 grid k = 10 + 30 a/39, P_fuel = 1 + 2.5 b/24, flat road, no PI, 120 s
   each, one vmapped batch logging every second (x, E_fc and n_H2 exact at 120 s; the window mean of P_fc
   over [110, 120) s from ``ΔE_fc / 10 s``); target 16 s;
@@ -118,8 +119,11 @@ def main(argv=None):
     ps = params.load("hung2020").with_overrides({"controller.speed_control": True})
     system = bike.build(ps)
     sc = _scenario()
-    first, best, tr = timed(lambda: h2loop.simulate(system.plant, system.controllers, sc), repeat=5)
-    recs = [record("bicycle: 120 s slope + PI, RK4 1 ms", "h2loop simulate", best, first - best)]
+    def single():  # the run plus the derived columns (I_st, P_fc, F_p, flows) on all 12,001 samples
+        return system.postprocess(h2loop.simulate(system.plant, system.controllers, sc))
+
+    first, best, tr = timed(single, repeat=5)
+    recs = [record("bicycle: 120 s slope + PI, RK4 1 ms", "h2loop simulate + outputs", best, first - best)]
     if "--no-scipy" not in argv:
         t0 = time.perf_counter()
         y = scipy_run(ps)

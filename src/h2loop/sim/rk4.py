@@ -3,11 +3,12 @@
 A tick of length ``T`` is split into ``m = round(T / h)`` equal steps (so the step never straddles a tick).
 After each step the plant's ``constrain`` projection is applied. Global error is O(h⁴).
 
-Performance notes (XLA on CPU). The ``m`` steps of a tick run as their own small loop (``unroll`` defaults to 1),
-and the four stage derivatives are separated by ``optimization_barrier``: the loop body then holds only small
-buffers, so XLA's thunk executor runs it sequentially on the calling thread instead of dispatching tiny kernels
-to its thread pool, and XLA does not merge (and recompute) stages across each other. Both change no number's
-meaning: the stages and the projection are evaluated exactly as written.
+Performance note (XLA on CPU): the ``m`` steps of a tick run as their own small loop, never unrolled into the
+tick. That loop's body holds only small buffers, so XLA's thunk executor runs it sequentially on the calling
+thread; unrolled into the tick (whose body also writes the large buffer of logged rows) the same kernels were
+dispatched one by one to the thread pool, which cost 3-5 times more than the arithmetic (the 120 s bicycle
+scenario: 340 ms and 6 s of compilation before, 90 ms and 1.5 s after; the 4-state engine benchmark: 0.62 to
+0.12 µs per step).
 """
 
 from __future__ import annotations
@@ -16,8 +17,6 @@ import jax
 import jax.numpy as jnp
 
 __all__ = ["rk4_advance"]
-
-_barrier = jax.lax.optimization_barrier
 
 
 def rk4_advance(plant, steps_per_tick: int, unroll: int = 1):
@@ -29,7 +28,7 @@ def rk4_advance(plant, steps_per_tick: int, unroll: int = 1):
     steps_per_tick : int
         Number ``m`` of equal RK4 steps per tick.
     unroll : int
-        Accepted for compatibility; the step loop is not unrolled (see the module notes).
+        Accepted for compatibility; the step loop is not unrolled (see the module note).
     """
     m = int(steps_per_tick)
     del unroll
@@ -39,9 +38,9 @@ def rk4_advance(plant, steps_per_tick: int, unroll: int = 1):
 
         def body(j, x):
             t = t0 + j * h
-            k1 = _barrier(plant.f(t, x, u, p))
-            k2 = _barrier(plant.f(t + 0.5 * h, x + 0.5 * h * k1, u, p))
-            k3 = _barrier(plant.f(t + 0.5 * h, x + 0.5 * h * k2, u, p))
+            k1 = plant.f(t, x, u, p)
+            k2 = plant.f(t + 0.5 * h, x + 0.5 * h * k1, u, p)
+            k3 = plant.f(t + 0.5 * h, x + 0.5 * h * k2, u, p)
             k4 = plant.f(t + h, x + h * k3, u, p)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             return plant.constrain(x, p)
