@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from ..analysis import condition_number, mri, rga
 from ..systems import reformer as ref
 from .garcia2012_report import _status
 
@@ -49,6 +52,14 @@ def report_text(res, comparison_md: str, figure_names) -> str:
     ]
     for name, row in zip(("F_H2", "F_CO"), res["G"], strict=True):
         L.append(f"| {name} | " + " | ".join(f"{v:.4f}" for v in row) + " |")
+    G10 = np.asarray(res["G_10pct"])[:, :2]
+    L += [
+        "",
+        "Large-signal flow block (+10 % forward steps of F_E, F_W; spec §11: [[0.8217, 0.1070], "
+        f"[2.5135, −1.1071]], λ11 = 0.772, CN = 6.84): [[{G10[0, 0]:.4f}, {G10[0, 1]:.4f}], "
+        f"[{G10[1, 0]:.4f}, {G10[1, 1]:.4f}]], λ11 = {rga(G10)[0, 0]:.3f}, CN = {condition_number(G10):.3g}, "
+        f"MRI = {mri(G10):.3g}.",
+    ]
     L += [
         "",
         "| rank | pairing (H2, CO) | λ11 | RGA number | NI | CN | MRI | viable | Table 1 |",

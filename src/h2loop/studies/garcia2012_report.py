@@ -148,7 +148,8 @@ def claims(res) -> list[tuple[str, str, str]]:
             (
                 "Structure 2 needs more than 2000 s (Fig. 3)",
                 "confirmed" if s2 is None or math.isnan(s2) or s2 > 2000 else "refuted",
-                f"S2: {fmt(s2)}",
+                f"S2, Table 3 gains: CO change {fmt(_get(c, 2, 'Table 3', 'CO change', 'settling [s]'))}, "
+                f"H2 change {fmt(_get(c, 2, 'Table 3', 'H2 change', 'settling [s]'))} (window 4800 s)",
             )
         )
         s4 = st.get(4)
