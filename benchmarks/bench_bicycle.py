@@ -12,7 +12,8 @@ Workloads (reference specification, section 2):
   interval with d and G held, on the same equations written here in plain numpy (with the same controller
   in Python), for the single scenario.
 
-Run: ``python -m benchmarks.bench_bicycle`` (``--no-sweep`` or ``--no-scipy`` to skip a part).
+Run: ``python -m benchmarks.bench_bicycle`` (``--no-sweep`` or ``--no-scipy`` to skip a part, ``--threads`` to
+also run the sweep as two halves on two threads).
 """
 
 from __future__ import annotations
@@ -143,6 +144,22 @@ def main(argv=None):
         recs.append(record("bicycle: 1000-design sweep (40 x 25), 120 s", "h2loop batch (vmap)", best_s,
                            first_s - best_s, designs=1000, p_fc_max_design_W=float(p_mean.max()),
                            failed=int(np.sum(trs.status != 0))))
+        if "--threads" in argv:  # two halves of 500 designs on two threads (XLA releases the GIL)
+            import jax
+            from concurrent.futures import ThreadPoolExecutor
+
+            halves = [jax.tree_util.tree_map(lambda a, sl=sl: a[sl], bp) for sl in (slice(0, 500), slice(500, None))]
+
+            def two():
+                with ThreadPoolExecutor(2) as ex:
+                    return list(ex.map(lambda q: h2loop.batch(flat.plant, flat.controllers, scs, plant_params=q),
+                                       halves))
+
+            first_t, best_t, parts = timed(two, repeat=1)
+            e2 = np.concatenate([q["stack energy [J]"] for q in parts])
+            np.testing.assert_allclose(e2, e, rtol=1e-12)
+            recs.append(record("bicycle: 1000-design sweep (40 x 25), 120 s", "h2loop batch, 2 threads x 500",
+                               best_t, first_t - best_t, designs=1000))
     print_table(recs)
     r0 = recs[0]
     print(f"single scenario: {1e3 * r0['wall_s']:.1f} ms after compile (target 45 ms), compile "
