@@ -68,7 +68,8 @@ def numpy_model(ps):
         dia = 0.0 if (ia <= 0 and ua <= Kb * w) else (ua - Ra * ia - Kb * w) / La
         tr = Lc * Fh * abs(math.cos(th)) / gam
         fw = 0.5 * rho * CdA * vel * abs(vel)
-        dv = ((tr + Kb * ip - B1 * w) / Rw - M * g * G - fw - M * g * Cr / math.sqrt(1 + G * G)) / (M + J / Rw**2)
+        fr = M * g * Cr / math.sqrt(1 + G * G)
+        dv = ((tr + Kb * ip - B1 * w) / Rw - M * g * G - fw - fr) / (M + J / Rw**2)
         return [vel, dv, dia, w / gam, V * i_st, k * i_st / (2 * F)]
 
     return f, vs
@@ -145,15 +146,17 @@ def main(argv=None):
                            first_s - best_s, designs=1000, p_fc_max_design_W=float(p_mean.max()),
                            failed=int(np.sum(trs.status != 0))))
         if "--threads" in argv:  # two halves of 500 designs on two threads (XLA releases the GIL)
-            import jax
             from concurrent.futures import ThreadPoolExecutor
 
-            halves = [jax.tree_util.tree_map(lambda a, sl=sl: a[sl], bp) for sl in (slice(0, 500), slice(500, None))]
+            import jax
+
+            halves = [jax.tree_util.tree_map(lambda a, sl=sl: a[sl], bp)
+                      for sl in (slice(0, 500), slice(500, None))]
 
             def two():
                 with ThreadPoolExecutor(2) as ex:
-                    return list(ex.map(lambda q: h2loop.batch(flat.plant, flat.controllers, scs, plant_params=q),
-                                       halves))
+                    return list(ex.map(
+                        lambda q: h2loop.batch(flat.plant, flat.controllers, scs, plant_params=q), halves))
 
             first_t, best_t, parts = timed(two, repeat=1)
             e2 = np.concatenate([q["stack energy [J]"] for q in parts])

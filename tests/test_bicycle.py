@@ -38,7 +38,8 @@ def runs():
     out = {}
     s = _system()
     out["flat"] = s.postprocess(sim.simulate(s.plant, s.controllers, _scenario(s.signals["grade"])))
-    out["slope"] = s.postprocess(sim.simulate(s.plant, s.controllers, _scenario(bike_system.slope_staircase())))
+    slope = _scenario(bike_system.slope_staircase())
+    out["slope"] = s.postprocess(sim.simulate(s.plant, s.controllers, slope))
     s = _system(**{"controller.speed_control": True})
     out["slope_pi"] = s.postprocess(sim.simulate(s.plant, s.controllers,
                                                  _scenario(bike_system.slope_staircase())))
@@ -48,7 +49,8 @@ def runs():
 def _quantities(traj):
     m = bike_system.metrics(traj.columns)
     return dict(x=m["final distance [m]"], v=m["final speed [m/s]"], E=m["final stack energy [J]"],
-                n=m["final hydrogen used [mol]"], vmax=m["max speed [m/s]"], fmax=m["max propulsion force [N]"],
+                n=m["final hydrogen used [mol]"], vmax=m["max speed [m/s]"],
+                fmax=m["max propulsion force [N]"],
                 P=(m["mean stack power flat [W]"], m["mean stack power grade 1.7 % [W]"],
                    m["mean stack power grade 2.6 % [W]"], m["mean stack power sweep [W]"]))
 
@@ -116,7 +118,8 @@ class _Ledger(AbstractPlant):
 
     def f(self, t, x, u, p):
         q = self.inner.terms(t, x[:6], u, p)
-        power = jnp.stack([p["motor"]["resistance"] * x[2] ** 2, p["motor"]["viscous_friction"] * q["omega"] ** 2,
+        power = jnp.stack([p["motor"]["resistance"] * x[2] ** 2,
+                           p["motor"]["viscous_friction"] * q["omega"] ** 2,
                            (q["wind force"] + q["rolling force"]) * x[1], q["slope force"] * x[1],
                            q["rider torque"] * q["omega"], 0.0])
         return jnp.concatenate([self.inner.f(t, x[:6], u, p), power])
@@ -154,7 +157,7 @@ def test_energy_balance_of_a_run(runs):
 
 @pytest.fixture(scope="module")
 def design_batch():
-    """The spec's table points: k = 10, 20, 30, 40 at 1.5 bar and 1.0 / 3.5 bar at k = 40 (one vmapped run)."""
+    """The spec's table points: k = 10, 20, 30, 40 at 1.5 bar, 1.0 / 3.5 bar at k = 40 (one vmapped run)."""
     s = _system()
     designs = [(10, 1.5), (20, 1.5), (30, 1.5), (40, 1.5), (40, 1.0), (40, 3.5)]
     pps = []

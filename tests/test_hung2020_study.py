@@ -1,4 +1,5 @@
-"""The hung2020 study (studies.hung2020): reduced reproduction in `make test`, the full one under `make reproduce`."""
+"""The hung2020 study (studies.hung2020): reduced reproduction in `make test`, the full one under
+`make reproduce`."""
 
 import csv
 import math
@@ -76,7 +77,8 @@ def test_consistency_findings_of_the_spec():
 def test_scenario_files_validate_with_overrides(name):
     """Oracle: the scenario-file format and the parameter ranges of hung2020 (cells >= 1, pressures > 0)."""
     io = pytest.importorskip("h2loop.io")
-    spec = io.load_scenario(SCENARIOS / f"{name}.toml", {"plant.stack.cells": 30, "plant.stack.fuel_pressure": 2.5})
+    over = {"plant.stack.cells": 30, "plant.stack.fuel_pressure": 2.5}
+    spec = io.load_scenario(SCENARIOS / f"{name}.toml", over)
     assert spec.params["plant.stack.cells"] == 30 and spec.params["plant.stack.fuel_pressure"] == 2.5
     assert spec.scenario.duration == 120.0
     assert spec.params["controller.speed_control"] is name.endswith("_pi")

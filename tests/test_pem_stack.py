@@ -57,7 +57,7 @@ def test_spec_table_values_to_printed_digits(sp):
 
 
 def test_pressure_term_of_the_nernst_voltage(sp):
-    """Oracle: spec section 5.4, (RT/2F) ln 3.5 = 17.7 mV per cell (+0.71 V for k = 40) from 1.0 to 3.5 bar."""
+    """Oracle: spec section 5.4, (RT/2F) ln 3.5 = 17.7 mV per cell (+0.71 V for k = 40), 1.0 to 3.5 bar."""
     d = pem.open_circuit_voltage({**sp, "fuel_pressure": 3.5}) - pem.open_circuit_voltage(
         {**sp, "fuel_pressure": 1.0})
     assert d == pytest.approx(R * 328.15 / (2 * F) * math.log(3.5), rel=1e-12)

@@ -43,8 +43,9 @@ from . import pem_stack as stack_eqs
 
 __all__ = ["Bicycle", "GROUPS", "ALL_OUTPUTS", "LEAN_OUTPUTS", "nest_values", "output_columns"]
 
-# "hydrogen flow" and "air flow" each appear twice (lpm at supply conditions, SLPM at 0 °C / 1 atm): the labels
-# differ, so both are trajectory columns; in a controller's measurement dict (keyed by name) the SLPM value wins.
+# "hydrogen flow" and "air flow" each appear twice (lpm at supply conditions, SLPM at 0 °C / 1 atm): the
+# labels differ, so both are trajectory columns; in a controller's measurement dict (keyed by name) the SLPM
+# value wins.
 ALL_OUTPUTS = tuple(Variable(*v) for v in (
     ("stack voltage", "V"), ("stack current", "A"), ("stack power", "W"), ("propulsion force", "N"),
     ("armature voltage", "V"), ("motor torque", "N m"), ("rider torque", "N m"), ("crank torque", "N m"),
@@ -71,7 +72,7 @@ GROUPS = {
 
 
 def nest_values(flat: Mapping[str, float], prefix: str = "plant.") -> dict:
-    """``{"plant.stack.cells": 40, ...}`` → ``{"stack": {"cells": 40.0}, ...}`` with every key of :data:`GROUPS`.
+    """``{"plant.stack.cells": 40, ...}`` → ``{"stack": {"cells": 40.0}, ...}``, every key of :data:`GROUPS`.
 
     Raises
     ------

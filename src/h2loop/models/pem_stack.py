@@ -247,7 +247,7 @@ def hydrogen_flow_lpm(current, sp: Mapping):
 
 
 def air_flow_lpm(current, sp: Mapping):
-    """Stoichiometric (λ = 1) air [L/min] at stack temperature and air pressure: ``(ṅ_O2/x_O2) R T / P_air``."""
+    """Stoichiometric (λ = 1) air [L/min] at stack temperature and air pressure, ``(ṅ_O2/x_O2) R T/P_air``."""
     R, F = _RF(sp)
     n = oxygen_consumption(current, sp["cells"], F) / sp["oxygen_fraction"]
     return n * R * sp["temperature"] / (sp["air_pressure"] * _BAR) * _LPM

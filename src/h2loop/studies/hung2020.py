@@ -100,7 +100,8 @@ def run_all(setup: Setup, progress=None) -> dict:
                      tick=ps["controller.sample_time"])
     pp = _plant_variants(plant, [{("rider", "mass"): m, ("rider", "pedal_force"): f0 * m / m0}
                                  for m in setup.masses])
-    done("rider", sim.batch(plant, None, human, plant_params=pp), [f"M_r = {m:g} kg" for m in setup.masses], pp)
+    done("rider", sim.batch(plant, None, human, plant_params=pp), [f"M_r = {m:g} kg" for m in setup.masses],
+         pp)
 
     say("Figs. 4-6: number of cells")
     pp = _plant_variants(plant, [{("stack", "cells"): k} for k in setup.cells])
@@ -173,7 +174,8 @@ def reproduce(out_dir, quick: bool = False, progress=None) -> dict:
 def _contrast(runs, setup):
     slope_m = runs["slope"][2]
     cells_m, pres_m = runs["cells"][2], runs["pressure"][2]
-    fuel = [float(slope_m[f"mean hydrogen flow {w} [lpm]"][1]) for w in ("flat", "grade 1.7 %", "grade 2.6 %")]
+    fuel = [float(slope_m[f"mean hydrogen flow {w} [lpm]"][1])
+            for w in ("flat", "grade 1.7 %", "grade 2.6 %")]
     k_power = {k: float(v) for k, v in zip(setup.cells, cells_m["mean stack power sweep [W]"], strict=True)}
     i10, i35 = setup.pressures.index(1.0), setup.pressures.index(3.5)
 
@@ -189,7 +191,8 @@ def _contrast(runs, setup):
 def _report(rows, ref, findings, paths, setup, quick) -> str:
     lines = [f"# {TITLE}", ""]
     if quick:
-        lines += [f"*Reduced run ({setup.duration:g} s, stages at {setup.stages[0]:g} / {setup.stages[1]:g} s, "
+        t1, t2 = setup.stages
+        lines += [f"*Reduced run ({setup.duration:g} s, stages at {t1:g} / {t2:g} s, "
                   "fewer designs): the numbers below are not the paper's scenario.*", ""]
     lines += ["Parameter set `hung2020`: the paper's equations (1)-(21) completed by the reference "
               "specification (every constant tagged P given / T typical / C calibrated / N numerical in "

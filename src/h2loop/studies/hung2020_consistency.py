@@ -65,11 +65,13 @@ def findings(pub: dict, ps, reproduced: dict) -> tuple[list[str], dict]:
         "**1. Flows versus Faraday's law.** The published air/fuel ratios are "
         + " / ".join(f"{r:.3f}" for r in ratio)
         + f"; (P_fuel/P_air)/(2·{x_o2:g}) = {ratio_lambda1:.3f}, i.e. hydrogen consumed at {p_fuel:g} bar "
-        f"against stoichiometric (λ = 1) air at {p_air:g} bar: consumption-equivalent flows with no excess air "
+        f"against stoichiometric (λ = 1) air at {p_air:g} bar: "
+        f"consumption-equivalent flows with no excess air "
         f"(a real PEM stack needs λ_air ≈ 2). Read at {T - 273.15:.0f} °C and {p_fuel:g} bar, the fuel flows "
         f"{fl} lpm imply I_st = " + " / ".join(f"{i:.1f}" for i in current) + f" A for k = {k:g}, hence "
         "V_cell = " + " / ".join(f"{v:.2f}" for v in v_cell) + " V and an LHV efficiency of "
-        + " / ".join(f"{100 * e:.0f}" for e in eta) + f" %, about {eta[0] / (val['nominal_efficiency'] / 100):.1f}"
+        + " / ".join(f"{100 * e:.0f}" for e in eta)
+        + f" %, about {eta[0] / (val['nominal_efficiency'] / 100):.1f}"
         f" times the stated {val['nominal_efficiency']:g} % nominal efficiency (Table 2) and close to the "
         "open-circuit voltage. Read as SLPM the implied cell voltage is "
         + " / ".join(f"{v:.2f}" for v in v_slpm) + " V, above open circuit. The reference model needs "
@@ -89,7 +91,8 @@ def findings(pub: dict, ps, reproduced: dict) -> tuple[list[str], dict]:
     kp = reproduced.get("k_power") or {}
     out.append(
         f"**2. The cell-number sweep.** P_fc(k = 10) = {val['power_k10']:g} W (derived from +"
-        f"{val['power_gain_k10_k30']:g} % to k = 30) is not credible when the stack drives the motor: 10 cells "
+        f"{val['power_gain_k10_k30']:g} % to k = 30) is not "
+        f"credible when the stack drives the motor: 10 cells "
         f"give at most {ocv10:.1f} V (open circuit) while the motor's back-EMF at the cruise speed "
         f"{v_ref:g} m/s is K_b v/R_w = {emf:.1f} V, so assist vanishes above {v_cut:.1f} m/s. A flat 10 → 30 "
         f"curve followed by a +{100 * jump:.0f} % jump from 30 to 40 cells fits no monotone smooth model. "
@@ -105,10 +108,13 @@ def findings(pub: dict, ps, reproduced: dict) -> tuple[list[str], dict]:
     out.append(
         f"**3. Propulsion force.** A steady F_p of {val['force_k40']:g} N at {v_ref:g} m/s balances rolling "
         f"({f_r:.1f} N) and wind resistance only if C_dA = 2(F_p − F_r)/(ρ v²) = {cda:.2f} m² (an upright "
-        f"rider has about 0.5 m²). The published {val['force_k10']:g}-{val['force_p35']:g} N can only be peak or "
+        f"rider has about 0.5 m²). The published "
+        f"{val['force_k10']:g}-{val['force_p35']:g} N can only be peak or "
         "transient values. In the reference model it is the current-limited launch peak "
-        f"K_b I_max/R_w + L_c F_h/(γ R_w) = {peak:.1f} N (simulated maximum {reproduced['force_max']:.1f} N), "
-        f"which does not depend on the hydrogen pressure (the paper: +{100 * (val['force_p35'] / val['force_p10'] - 1):.1f} %).")
+        f"K_b I_max/R_w + L_c F_h/(γ R_w) = {peak:.1f} N "
+        f"(simulated maximum {reproduced['force_max']:.1f} N), "
+        "which does not depend on the hydrogen pressure (the paper: "
+        f"+{100 * (val['force_p35'] / val['force_p10'] - 1):.1f} %).")
 
     # 4. pressure -----------------------------------------------------------------------------------------
     dn = R * T / (2 * F) * math.log(3.5)
@@ -116,11 +122,13 @@ def findings(pub: dict, ps, reproduced: dict) -> tuple[list[str], dict]:
     gain = reproduced.get("pressure_gain")
     paper_gain = 100 * (val["power_p35"] / val["power_p10"] - 1)
     txt = (f"**4. Hydrogen pressure.** From 1.0 to 3.5 bar the Nernst term adds (RT/2F) ln 3.5 = "
-           f"{1000 * dn:.1f} mV per cell ({k * dn:.2f} V for k = {k:g}); the paper reports +{paper_gain:.1f} % "
+           f"{1000 * dn:.1f} mV per cell ({k * dn:.2f} V for "
+           f"k = {k:g}); the paper reports +{paper_gain:.1f} % "
            "stack power.")
     if gain is not None:
         txt += (f" With the motor fed from the stack the reference model gives +{gain[0]:.1f} % P_fc, "
-                f"+{gain[1]:.1f} % speed and +{gain[2]:.1f} % distance (paper: +{val['velocity_gain_pressure']:g} %"
+                f"+{gain[1]:.1f} % speed and +{gain[2]:.1f} % distance "
+                f"(paper: +{val['velocity_gain_pressure']:g} %"
                 f" and +{val['distance_gain_pressure']:g} %).")
     out.append(txt)
 
@@ -130,9 +138,12 @@ def findings(pub: dict, ps, reproduced: dict) -> tuple[list[str], dict]:
     v_needed = [x * eta_guess / m for x in mv_eta]
     nums.update({"M v / eta [kg m/s]": mv_eta, "speed implied by the slope powers [m/s]": v_needed})
     out.append(
-        f"**5. Slope powers.** ΔP ≈ M g G v/η gives M v/η = {mv_eta[0]:.0f} and {mv_eta[1]:.0f} kg·m/s for the "
-        f"two grades. With M = {m:g} kg and η ≈ {eta_guess:g} that is v ≈ {v_needed[0]:.1f}-{v_needed[1]:.1f} "
-        f"m/s ({3.6 * v_needed[0]:.0f}-{3.6 * v_needed[1]:.0f} km/h), above the 25 km/h EU pedelec cut-off, and "
+        f"**5. Slope powers.** ΔP ≈ M g G v/η gives M v/η = "
+        f"{mv_eta[0]:.0f} and {mv_eta[1]:.0f} kg·m/s for the "
+        f"two grades. With M = {m:g} kg and η ≈ {eta_guess:g} "
+        f"that is v ≈ {v_needed[0]:.1f}-{v_needed[1]:.1f} "
+        f"m/s ({3.6 * v_needed[0]:.0f}-{3.6 * v_needed[1]:.0f} "
+        f"km/h), above the 25 km/h EU pedelec cut-off, and "
         f"at {power[2]:g} W the stack delivers {power[2] / val['motor_rating']:.1f} times the "
         f"{val['motor_rating']:g} W motor rating (Table 1). The no-control speed drops "
         f"({val['speed_drop_g17']:g} %, {val['speed_drop_g26']:g} %) are consistent with a linear motor "

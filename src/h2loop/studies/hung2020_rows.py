@@ -81,7 +81,8 @@ def comparison_rows(runs, pub, ps, setup) -> list[Row]:
     val["nominal_efficiency"] = 100.0 * float(pem.efficiency(pem.cell_voltage(0.978, sp), sp))
     notes = {
         "power_k10": "diode regime: 10 cells cannot drive the motor above ~3.7 m/s (consistency 2)",
-        "power_k30": "", "power_gain_k10_k30": "undefined when P_fc(k = 10) = 0", "force_k10": "launch peak limited by the stack voltage of 10 cells",
+        "power_k30": "", "power_gain_k10_k30": "undefined when P_fc(k = 10) = 0",
+        "force_k10": "launch peak limited by the stack voltage of 10 cells",
         "force_k40": "current-limited launch peak (consistency 3)",
         "power_p10": "window mean [110, 120) s", "power_p35": "Nernst term only: +5.6 % (consistency 4)",
         "speed_drop_g17": "calibration target (spec section 4)", "speed_drop_g26": "calibration target",
