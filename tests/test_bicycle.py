@@ -219,6 +219,17 @@ def test_outputs_after_the_run_equal_outputs_in_the_engine(runs):
         np.testing.assert_allclose(lean[label][:2001], tr[label], rtol=1e-12, atol=1e-9)
 
 
+def test_adaptive_integrator_agrees(runs):
+    """Oracle: an independent integrator, diffrax Tsit5 (rtol 1e-8) restarted on every 10 ms sample with d and
+    G held; spec section 6: adaptive integrators reach <= 1e-5 against RK4 at 1 ms."""
+    s = _system(**{"controller.speed_control": True})
+    sc = Scenario(120.0, {"grade": bike_system.slope_staircase()},
+                  solver=SolverOptions("tsit5", rtol=1e-8, atol=1e-10))
+    tr = sim.simulate(s.plant, s.controllers, sc)
+    for key in ("distance [m]", "speed [m/s]", "stack energy [J]", "hydrogen used [mol]"):
+        assert tr[key][-1] == pytest.approx(runs["slope_pi"][key][-1], rel=1e-5), key
+
+
 def test_bad_parameters_are_rejected():
     """Oracle: the validity rules of the models (ParameterError naming the key and the range)."""
     values = nest_values(params.load("hung2020").values("plant."))
