@@ -24,3 +24,13 @@ def test_pid_import_does_not_load_scipy():
     code = "import sys; from h2loop.controllers import PID; print('scipy.linalg' in sys.modules)"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert r.stdout.strip() == "False"
+
+
+def test_functions_are_not_shadowed_by_submodules():
+    """``lqr`` is both a function and a submodule's name: the package attribute stays the function."""
+    import importlib
+
+    importlib.import_module("h2loop.controllers.lqr")
+    from h2loop.controllers import dlqr, lqr
+
+    assert callable(lqr) and callable(dlqr)

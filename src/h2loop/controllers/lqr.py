@@ -25,7 +25,6 @@ from __future__ import annotations
 import equinox as eqx
 import jax.numpy as jnp
 import numpy as np
-import scipy.linalg
 
 from ..core.controller import AbstractController
 from ..core.errors import ParameterError
@@ -74,6 +73,8 @@ def lqr(A, B, Q, R, N=None):
     """
     A, B, Q, R, N = _mats(A, B, Q, R, N)
     try:
+        import scipy.linalg  # imported on use: it costs 0.7 s at start-up
+
         S = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N)
     except (np.linalg.LinAlgError, ValueError) as e:
         raise ParameterError("(A, B, Q)", "no stabilising solution", "a stabilisable (A, B) and detectable "
@@ -87,6 +88,8 @@ def dlqr(A, B, Q, R, N=None):
     for ``x_{k+1} = A x_k + B u_k``)."""
     A, B, Q, R, N = _mats(A, B, Q, R, N)
     try:
+        import scipy.linalg
+
         S = scipy.linalg.solve_discrete_are(A, B, Q, R, s=N)
     except (np.linalg.LinAlgError, ValueError) as e:
         raise ParameterError("(A, B, Q)", "no stabilising solution", "a stabilisable (A, B) and detectable "

@@ -33,7 +33,7 @@ STATUS_MESSAGES = {
 
 def _advance(plant, plan: Plan):
     if plan.method == "rk4":
-        return rk4_advance(plant, plan.steps_per_tick, unroll=min(plan.steps_per_tick, 10))
+        return rk4_advance(plant, plan.steps_per_tick)
     if plan.method == "rosenbrock":
         from .block_rosenbrock import block_rosenbrock_advance
 

@@ -19,19 +19,16 @@ import jax.numpy as jnp
 __all__ = ["rk4_advance"]
 
 
-def rk4_advance(plant, steps_per_tick: int, unroll: int = 1):
+def rk4_advance(plant, steps_per_tick: int):
     """Return ``advance(t0, dt, x, u, p) -> (x1, status)`` integrating ``plant.f`` over ``[t0, t0 + dt]``.
 
     Parameters
     ----------
     plant : AbstractPlant
     steps_per_tick : int
-        Number ``m`` of equal RK4 steps per tick.
-    unroll : int
-        Accepted for compatibility; the step loop is not unrolled (see the module note).
+        Number ``m`` of equal RK4 steps per tick (the loop is not unrolled: see the module note).
     """
     m = int(steps_per_tick)
-    del unroll
 
     def advance(t0, dt, x, u, p):
         h = dt / m
