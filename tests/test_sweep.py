@@ -69,7 +69,7 @@ def test_failed_and_invalid_designs_are_recorded(tmp_path):
                      '[vary."controller.u_min"]\nvalues = [-10.0, 20.0]\n')
     rep = run_sweep(load_sweep(p), tmp_path / "o", progress=False)
     df = read_results(tmp_path / "o")
-    st = dict(zip(zip(df["plant.time_constant"], df["controller.u_min"]), df["status"], strict=True))
+    st = dict(zip(zip(df["plant.time_constant"], df["controller.u_min"], strict=True), df["status"], strict=True))
     assert st == {(5.0, -10.0): "ok", (1e-6, -10.0): "failed", (5.0, 20.0): "invalid", (1e-6, 20.0): "invalid"}
     assert "NaN or infinite" in df[df.status == "failed"]["message"].iloc[0]
     assert "controller.u_min" in df[df.status == "invalid"]["message"].iloc[0]

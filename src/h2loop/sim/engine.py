@@ -71,8 +71,11 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
             u_i = {v.name: jnp.asarray(u_i[v.name], dtype=float) for v in c.outputs}
             if plan.multiples[i] > 1:
                 active = (n % plan.multiples[i]) == 0
-                u_i = jax.tree_util.tree_map(lambda a, b: jnp.where(active, a, b), u_i, held[i])
-                s_i = jax.tree_util.tree_map(lambda a, b: jnp.where(active, a, b), s_i, cstates[i])
+                def hold(a, b, active=active):
+                    return jnp.where(active, a, b)
+
+                u_i = jax.tree_util.tree_map(hold, u_i, held[i])
+                s_i = jax.tree_util.tree_map(hold, s_i, cstates[i])
             bus.update(u_i)
             new_held.append(u_i)
             new_states.append(s_i)

@@ -211,6 +211,10 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     res["wall time [s]"] = wall
     write_json(_jsonable(res), out / "summary.json")
     return {
+        "title": "García et al. (2012): decentralised PI control of an ethanol steam reformer",
+        "settings": {"parameter set": ctx.params.name, "solver": f"{runs.SOLVER.method} (rtol "
+                     f"{runs.SOLVER.rtol:g}, atol {runs.SOLVER.atol:g}), PI sample time 1 s",
+                     "nodes per stage": ctx.plant.nodes, "quick": quick},
         "rows": table,
         "figures": [str(f) for f in figures],
         "wall_s": wall,

@@ -139,5 +139,8 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     summary = {"study": STUDY, "quick": quick, "metrics": res, "lqr": lqr_info, "sweep": sweep_info,
                "wall time [s]": wall}
     write_json(summary, out / "summary.json")
-    return {"rows": rows, "figures": [str(f) for f in figs], "wall_s": wall, "metrics": res,
-            "report": str(out / "report.md"), "comparison": str(out / "comparison.csv")}
+    settings = {"parameter set": ps.name, "solver": "rk4 (step 0.5 s), controller sample time 0.5 s",
+                "Pareto designs": sum(v["designs"] for v in sweep_info.values()), "quick": quick}
+    return {"title": "Maghfiroh et al. (2020): energy-saving DC-motor speed control (PID, LQR, fuzzy-PID)",
+            "rows": rows, "figures": [str(f) for f in figs], "wall_s": wall, "metrics": res,
+            "settings": settings, "report": str(out / "report.md"), "comparison": str(out / "comparison.csv")}

@@ -17,8 +17,9 @@ __all__ = ["run_dask", "chunk_task"]
 
 def chunk_task(sweep_path: str, overrides: dict | None, chunk: list[dict], out_dir: str) -> list[str]:
     """Worker side: simulate one chunk and write its file; return the statuses (read back if it existed)."""
-    import h2loop  # noqa: F401  (float64 on the worker)
     import pyarrow.parquet as pq
+
+    import h2loop  # noqa: F401  (float64 on the worker)
 
     from .runner import run_chunk
     from .spec import load_sweep
@@ -48,9 +49,11 @@ def run_dask(spec, out_dir, chunks, workers=None, scheduler=None, overrides=None
                                dashboard_address=None)
         client = Client(cluster)
     try:
+        def key(chunk):
+            return "h2loop-chunk-" + part_path(out_dir, [design_key(spec.fingerprint, d) for d in chunk]).stem
+
         futures = [client.submit(chunk_task, str(spec.path), overrides, chunk, str(out_dir), pure=False,
-                                 retries=3, key=f"h2loop-chunk-{part_path(out_dir, [design_key(spec.fingerprint, d) for d in chunk]).stem}")
-                   for chunk in chunks]
+                                 retries=3, key=key(chunk)) for chunk in chunks]
         for fut in as_completed(futures):
             yield fut.result()
     finally:
