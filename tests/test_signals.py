@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 import h2loop
-from h2loop.core import (Constant, ParameterError, PiecewiseLinear, Ramp, Scenario, SolverOptions, Step,
-                         Steps)
+from h2loop.core import Constant, ParameterError, PiecewiseLinear, Ramp, Scenario, SolverOptions, Step, Steps
 from h2loop.models import LinearPlant
 
 
