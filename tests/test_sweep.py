@@ -165,3 +165,14 @@ def test_killing_a_dask_worker_loses_nothing(tmp_path, cluster):
     df = read_results(out)
     assert len(df) == 16 and df["key"].is_unique and (df["status"] == "ok").all()
     assert len(list((out / "results").glob("part-*.parquet"))) == 16
+
+
+def test_a_design_that_changes_the_structure_is_recorded_invalid(tmp_path):
+    """Switching the controller type changes the compiled loop: such designs are invalid in one sweep."""
+    p = tmp_path / "s.toml"
+    p.write_text(f'scenario = "{ROOT / "scenarios" / "maghfiroh2020_noload_100.toml"}"\n'
+                 '[set]\n"simulation.duration" = 5.0\n[vary."controller.type"]\nvalues = ["fuzzy_pid", "pid"]\n')
+    run_sweep(load_sweep(p), tmp_path / "o", progress=False)
+    df = read_results(tmp_path / "o").set_index("controller.type")
+    assert df.loc["fuzzy_pid", "status"] == "ok"
+    assert df.loc["pid", "status"] == "invalid" and "structure" in df.loc["pid", "message"]

@@ -25,8 +25,12 @@ def run_local(spec, out_dir, chunks, workers=None):
             write_part(out_dir, rows)
             yield [r["status"] for r in rows]
         return
+    # the first chunk alone: it compiles the batch once, and the threads then share the compiled loop
+    rows = run_chunk(spec, chunks[0], ref)
+    write_part(out_dir, rows)
+    yield [r["status"] for r in rows]
     with ThreadPoolExecutor(max_workers=n) as pool:
-        pending = [pool.submit(run_chunk, spec, chunk, ref) for chunk in chunks]
+        pending = [pool.submit(run_chunk, spec, chunk, ref) for chunk in chunks[1:]]
         for fut in pending:
             rows = fut.result()
             write_part(out_dir, rows)

@@ -8,6 +8,7 @@ and a design's numbers do not depend on which chunk it ran in.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import equinox as eqx
@@ -42,11 +43,10 @@ def _params_of(system):
 
 def _skeleton(system):
     """Plant and controllers without their numbers: what must not change between designs of one batch."""
-    def strip(m):
-        return eqx.tree_at(lambda x: x.params, m, None, is_leaf=lambda x: x is None)
+    def fields(m):
+        return type(m), tuple((f.name, getattr(m, f.name)) for f in dataclasses.fields(m) if f.name != "params")
 
-    mods = (strip(system.plant), tuple(strip(c) for c in system.controllers))
-    return eqx.partition(mods, eqx.is_array)[1]
+    return fields(system.plant), tuple(fields(c) for c in system.controllers)
 
 
 def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
