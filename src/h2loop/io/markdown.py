@@ -25,8 +25,11 @@ def _row(line: str) -> list[str]:
     return [c.strip() for c in line.strip().strip("|").split("|")]
 
 
-def markdown_to_html(md: str, image=None) -> str:
-    """Render ``md``; ``image(src, alt) -> html`` renders images (default: a plain ``<img>``)."""
+def markdown_to_html(md: str, image=None, shift: int = 0) -> str:
+    """Render ``md``; ``image(src, alt) -> html`` renders images (default: a plain ``<img>``).
+
+    ``shift`` demotes every heading by that many levels (to nest a report inside a page).
+    """
     image = image or (lambda src, alt: f'<img src="{html.escape(src)}" alt="{html.escape(alt)}">')
     out, lines, i = [], md.splitlines(), 0
     while i < len(lines):
@@ -40,7 +43,7 @@ def markdown_to_html(md: str, image=None) -> str:
             continue
         m = re.match(r"^(#{1,6})\s+(.*)", line)
         if m:
-            n = len(m.group(1))
+            n = min(len(m.group(1)) + shift, 6)
             out.append(f"<h{n}>{_inline(m.group(2))}</h{n}>")
             i += 1
             continue

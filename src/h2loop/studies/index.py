@@ -11,6 +11,7 @@ import base64
 import csv
 import html
 import platform
+import re
 from pathlib import Path
 
 from .. import __version__
@@ -81,9 +82,16 @@ def _study_section(out: Path, name: str, result: dict) -> str:
             p = d / src
             return _img(p, alt) if p.is_file() else f"<em>missing figure {html.escape(src)}</em>"
 
-        parts.append("<h3>Report</h3>" + markdown_to_html(report.read_text(), image=image))
+        parts.append("<h3>Report</h3>" + markdown_to_html(_without_duplicates(report.read_text()), image=image,
+                                                           shift=2))
     parts.append("</section>")
     return "\n".join(parts)
+
+
+def _without_duplicates(md: str) -> str:
+    """The report without its title and its published-versus-reproduced table (the page shows both)."""
+    md = re.sub(r"\A# .*\n", "", md)
+    return re.sub(r"^## Published (versus|against) reproduced.*?(?=^## |\Z)", "", md, flags=re.S | re.M)
 
 
 def write_index(out, results: dict, wall: float | None = None) -> Path:
