@@ -44,14 +44,7 @@ def _lines(ax, traj, column, labels, ylabel):
 
 def fig_rider_mass(traj, labels, path, title="Fig. 3: human power only, rider mass") -> Path:
     """Fig. 3: distance (a) and velocity (b) over time for the rider masses, motor unpowered."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-    _lines(axes[0], traj, "distance [m]", labels, "distance [m]")
-    _lines(axes[1], traj, "speed [m/s]", labels, "velocity [m/s]")
-    axes[0].set_title("(a) distance of movement")
-    axes[1].set_title("(b) velocity")
-    fig.suptitle(title)
-    return _save(fig, path)
+    return fig_motion(traj, labels, path, title)
 
 
 def fig_time_series(traj, column, labels, path, title, ylabel, ylim=None) -> Path:
