@@ -63,6 +63,14 @@ def test_structure1_closed_loop_and_reachability(result):
     assert verdicts["Structure 1 needs F_E +17 % and F_W −6 % (Fig. 2)"] == "refuted"
 
 
+def test_optimisation_tuner_does_not_worsen_simc(result):
+    """Oracle: the optimiser's own objective (ISE + λ·effort) must not get worse than at its start (SIMC)."""
+    o = result["results"]["optimised"][1]
+    assert o["evaluations"] <= 15
+    assert o["cost"] <= o["cost SIMC"]
+    assert "J optimised" in (result["dir"] / "report.md").read_text()
+
+
 @pytest.mark.slow
 def test_full_study_claims(tmp_path):
     """Oracle: seed sections 4-6 (structure 1 ≈ 200 s and fastest; structure 2 over 2000 s; OP2 lowest

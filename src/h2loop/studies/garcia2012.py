@@ -7,7 +7,9 @@ PEM fuel cell applications", on the model of the reference specification ``refor
 structures of Table 1 with Table 3's gains and with h2loop's gains on the published set-point scenarios
 (Figs. 1-4), reachability of each target on this model, 2 % disturbance steps of the non-manipulated inputs
 (section 5), structure 1 from OP1-OP4 (Figs. 5-6), and the paper's qualitative claims checked with numbers.
-``quick=True`` runs structure 1 only, on short horizons (the test).
+An optimisation tuner (garcia2012_optimise: SIMC refined by Nelder-Mead on ISE + λ·effort) adds a third set
+of gains per structure. ``quick=True`` runs structure 1 only, on short horizons (the test), with a tiny
+optimisation budget.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from ..io.atomic import write_text
 from ..io.results import write_json
 from ..systems import reformer as ref
 from . import garcia2012_figures as figs
+from . import garcia2012_optimise as opt
 from . import garcia2012_runs as runs
 from .comparison import load_published, markdown_table, write_comparison
 from .garcia2012_markdown import report_text
@@ -126,6 +129,9 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
         pick = [tn[f"loop{k}"]["simc"] or tn[f"loop{k}"]["zn"] for k in (1, 2)]
         tuned[s] = (pick[0].kp, pick[0].ki, pick[1].kp, pick[1].ki)
 
+    say("optimisation tuner (ISE + λ·effort, Nelder-Mead from SIMC)")
+    res["optimised"] = {s: opt.optimise(ctx, s, tuned[s], 15 if quick else 20) for s in todo}
+
     say("reachability of the published targets")
     res["reach"] = {}
     for s in ref.STRUCTURES:
@@ -142,16 +148,25 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
         sc = _scenario(s, quick)
         say(f"structure {s}")
         traj[s] = {}
-        for label, g in (("Table 3", ref.gains(ps, s)), ("h2loop SIMC", tuned[s])):
+        gains = (("Table 3", ref.gains(ps, s)), ("h2loop SIMC", tuned[s]), ("h2loop optimised",
+                 res["optimised"][s]["gains"]))
+        for label, g in gains:
+            t_run = time.perf_counter()
             tr = runs.closed_loop(ctx, s, g, sc["duration"], _refs(sc))
-            traj[s][label] = tr
+            if label != "h2loop optimised":  # the figures keep the published and SIMC runs
+                traj[s][label] = tr
             res["closed"].setdefault(s, {})[label] = {"gains": list(map(float, g))} | _setpoint_metrics(
                 ctx, tr, s, sc
             )
+            if label == "h2loop optimised":
+                res["optimised"][s]["setpoint test"] = res["closed"][s][label]
+                res["optimised"][s]["wall [s]"] += time.perf_counter() - t_run
         times = [sc["duration"] * (0.1 + 0.2 * k) for k in range(4)]
         dist = {n: (tk, 1.0, 1.02) for n, tk in zip(NON_MANIPULATED[s], times, strict=True)}
         tr = runs.closed_loop(ctx, s, tuned[s], sc["duration"], dist=dist)
         res["disturbance"][s] = _disturbance_metrics(ctx, tr, s, times, sc["duration"])
+
+    res["optimisation wall time [s]"] = sum(v["wall [s]"] for v in res["optimised"].values())
 
     say("structure 1 from OP1-OP4")
     sc = _scenario(1, quick)

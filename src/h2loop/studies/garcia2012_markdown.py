@@ -21,6 +21,37 @@ def _f(x, spec=".3g"):
     return format(x, spec)
 
 
+def _optimised(res) -> list[str]:
+    """The optimisation tuner's table (tuning section)."""
+    from .garcia2012_optimise import DELTA, HORIZON, WEIGHT
+
+    L = [
+        "",
+        f"Optimised: SIMC gains refined by Nelder-Mead (`h2loop.analysis.optimize_pi`, each gain scaled by "
+        f"×0.1…×10, a fixed budget of closed-loop runs) to minimise J = ISE of the F_H2 and F_CO errors + "
+        f"λ ∫ (input moves per 1 s tick)² dt, errors and moves relative and divided by the change size "
+        f"δ = {100 * DELTA:g} % (J in s), λ = {WEIGHT:g}, on a {HORIZON:.0f} s scenario: CO reference +δ at "
+        "20 s, H2 reference +δ (structures 1-2), −δ (3, 5) or held (4) at 250 s, changes reachable at "
+        "steady state on this model. Settling and overshoot: the published set-point test with these "
+        "gains (also in the tracking table below).",
+        "",
+        "| structure | optimised Kp1, Ki1, Kp2, Ki2 | J SIMC [s] | J optimised [s] | runs | CO change: settling "
+        "| overshoot | H2 change: settling | overshoot |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for s, o in res.get("optimised", {}).items():
+        m = o.get("setpoint test")
+        if m is None:
+            continue
+        g = ", ".join(f"{x:.3g}" for x in o["gains"])
+        L.append(
+            f"| {s} | {g} | {o['cost SIMC']:.4g} | {o['cost']:.4g} | {o['evaluations']} | "
+            f"{_f(m['CO change']['settling [s]'], '.0f')} | {m['CO change']['overshoot [%]']:.1f} % | "
+            f"{_f(m['H2 change']['settling [s]'], '.0f')} | {m['H2 change']['overshoot [%]']:.1f} % |"
+        )
+    return L
+
+
 def report_text(res, comparison_md: str, figure_names) -> str:
     """report.md of the study."""
     L = [
@@ -103,6 +134,7 @@ def report_text(res, comparison_md: str, figure_names) -> str:
                 f"{_f(sm and sm.kp)} | {_f(sm and sm.ki)} | {_f(pub and pub[2 * k - 2])} | "
                 f"{_f(pub and pub[2 * k - 1])} |"
             )
+    L += _optimised(res)
     L += [
         "",
         "## Set-point tracking (published scenarios)",
