@@ -10,7 +10,8 @@ At every base tick ``t_n = n·T``:
    ``[t_n, t_{n+1})``; the sample ``(t_n, x_n, u_n, g(t_n, x_n, u_n), ...)`` is logged (``t_n⁺``);
 5. the plant is integrated to ``t_{n+1}``.
 
-Ticks run under ``lax.scan``; the last tick ``n = N`` updates and logs without integrating.
+Ticks run under ``lax.scan`` (in small blocks, see :func:`_ticks_per_block`); the last tick ``n = N`` updates and
+logs without integrating.
 """
 
 from __future__ import annotations
@@ -85,10 +86,19 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
         row = jnp.concatenate([jnp.reshape(t, (1,)), x, u, out, jnp.asarray(extra, dtype=float).reshape(-1)])
         return u, new_held, new_states, row
 
+    # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
+    # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
+    check_rows = plan.method == "rk4" and plan.log_every == 1
+
     def tick_fn(carry, n):
-        x, u_prev, held, cstates, status, fail = carry
+        if check_rows:
+            x, u_prev, held, cstates = carry
+        else:
+            x, u_prev, held, cstates, status, fail = carry
         u, held, cstates, row = update(n, x, u_prev, held, cstates)
         x1, st = advance(n * tick, tick, x, u, pp)
+        if check_rows:
+            return (x1, u, held, cstates), row
         st = jnp.maximum(st, jnp.where(jnp.all(jnp.isfinite(x1)), 0, 2).astype(jnp.int32))
         fail = jnp.where((fail < 0) & (st > 0), n, fail).astype(jnp.int32)
         return (x1, u, held, cstates, jnp.maximum(status, st), fail), row
@@ -106,11 +116,20 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
         bus0.update(h)
     u0 = jnp.stack([jnp.asarray(bus0[name], dtype=float) for name in input_names]) if input_names \
         else jnp.zeros((0,))
-    carry = (x0, u0, held0, cstates0, jnp.zeros((), jnp.int32), jnp.asarray(-1, jnp.int32))
+    carry = (x0, u0, held0, cstates0)
+    if not check_rows:
+        carry += (jnp.zeros((), jnp.int32), jnp.asarray(-1, jnp.int32))
 
     L = plan.log_every
     n_blocks = plan.n_ticks // L
-    if L == 1:
+    B = _ticks_per_block(plan)
+    if L == 1 and B:
+        def ticks(carry, b):
+            return jax.lax.scan(tick_fn, carry, b * B + jnp.arange(B))
+
+        carry, rows = jax.lax.scan(ticks, carry, jnp.arange(plan.n_ticks // B))
+        rows = rows.reshape(plan.n_ticks, len(plan.columns))
+    elif L == 1:
         carry, rows = jax.lax.scan(tick_fn, carry, jnp.arange(plan.n_ticks))
     else:
         def block(carry, b):
@@ -122,8 +141,30 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
             return carry, row
 
         carry, rows = jax.lax.scan(block, carry, jnp.arange(n_blocks))
-    x, u_prev, held, cstates, status, fail = carry
+    x, u_prev, held, cstates = carry[:4]
     *_, last = update(jnp.asarray(plan.n_ticks), x, u_prev, held, cstates)
     rows = jnp.concatenate([rows, last[None, :]], axis=0)
+    if check_rows:
+        bad = ~jnp.all(jnp.isfinite(rows[1:, 1:1 + len(state_names)]), axis=1)
+        status = jnp.zeros((), jnp.int32)
+        fail = jnp.where(jnp.any(bad), jnp.argmax(bad), -1).astype(jnp.int32)
+    else:
+        status, fail = carry[4:]
     status = jnp.maximum(status, jnp.where(jnp.all(jnp.isfinite(rows)), 0, 2).astype(jnp.int32))
     return rows, status, fail
+
+
+def _ticks_per_block(plan: Plan) -> int:
+    """Ticks per inner loop whose logged rows fit in 512 bytes (0: a row alone is larger).
+
+    Performance note (XLA on CPU): the thunk executor runs a loop body's kernels one after another on the
+    calling thread only when every buffer it touches is at most 512 bytes (or it has at most 8 kernels);
+    otherwise it dispatches them to the thread pool, which costs more than the small kernels themselves. A
+    tick that writes into the whole table of logged rows is such a body, so the ticks run in blocks of ``B``
+    whose rows (``B × n_cols`` numbers) stay under that size, and the blocks' small loop writes them.
+    """
+    cap = 512 // (8 * len(plan.columns))
+    for b in range(min(cap, plan.n_ticks), 0, -1):
+        if plan.n_ticks % b == 0:
+            return b
+    return 0
