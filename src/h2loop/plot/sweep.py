@@ -19,6 +19,14 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, path):
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    return path
+
+
 def _col(df, name, kind):
     if name not in df.columns:
         raise UnknownNameError(kind, name, [c for c in df.columns if c not in ("key", "status", "message")])
@@ -43,11 +51,7 @@ def heatmap(df, x: str, y: str, metric: str, path):
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     ax.set_title(f"{metric} over {x} × {y}")
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def parallel_coordinates(df, columns, metric: str, path):
@@ -65,8 +69,4 @@ def parallel_coordinates(df, columns, metric: str, path):
     ax.set_xticks(range(len(cols)), [c.removeprefix("metric:") for c in cols], rotation=20)
     ax.set_ylabel("normalised value")
     ax.set_title(f"designs coloured by {metric}")
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
