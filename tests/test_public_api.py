@@ -34,3 +34,15 @@ def test_functions_are_not_shadowed_by_submodules():
     from h2loop.controllers import dlqr, lqr
 
     assert callable(lqr) and callable(dlqr)
+
+
+def test_import_h2loop_is_cheap_and_float64_either_order():
+    """``import h2loop`` does not import JAX; arrays are float64 whether JAX is imported before or after."""
+    lazy = "import sys, h2loop; print('jax' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", lazy], capture_output=True, text=True,
+                          check=True).stdout.strip() == "False"
+    for code in ("import h2loop, jax.numpy as jnp; print(jnp.ones(1).dtype)",
+                 "import jax.numpy as jnp, h2loop; print(jnp.ones(1).dtype)",
+                 "import h2loop; from h2loop import simulate; import jax.numpy as jnp; print(jnp.ones(1).dtype)"):
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+        assert r.stdout.strip() == "float64", code
