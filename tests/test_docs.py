@@ -1,5 +1,5 @@
-"""Every Python snippet in docs/ runs, and every `h2loop run|params|sweep` command in the docs' shell snippets
-exits 0 (the `reproduce`/`demo` commands run in the study tests and under `make reproduce`).
+"""Every Python snippet in docs/ runs, and every `h2loop run|params|sweep` command in the shell snippets of
+docs/ and README.md exits 0 (the `reproduce`/`demo` commands run in the study tests and under `make reproduce`).
 
 Oracle: the documented commands themselves, executed as a user would from the repository root.
 """
@@ -13,14 +13,15 @@ import pytest
 from h2loop.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = sorted((ROOT / "docs").rglob("*.md"))
+DOCS = sorted((ROOT / "docs").rglob("*.md")) + [ROOT / "README.md"]
 
 
 def _blocks(path, lang):
     return re.findall(rf"```{lang}\n(.*?)```", path.read_text(), flags=re.S)
 
 
-PY = [(p, i, b) for p in DOCS for i, b in enumerate(_blocks(p, "python"))]
+PY = [(p, i, b) for p in DOCS if p.name != "README.md"  # README's Python runs in test_readme.py
+      for i, b in enumerate(_blocks(p, "python"))]
 SH = [(p, line) for p in DOCS for b in _blocks(p, "sh") for line in b.splitlines()
       if re.match(r"^\.venv/bin/h2loop (run|params|sweep)\b", line.strip())]
 
