@@ -176,3 +176,18 @@ def test_a_design_that_changes_the_structure_is_recorded_invalid(tmp_path):
     df = read_results(tmp_path / "o").set_index("controller.type")
     assert df.loc["fuzzy_pid", "status"] == "ok"
     assert df.loc["pid", "status"] == "invalid" and "structure" in df.loc["pid", "message"]
+
+
+def test_a_design_whose_default_schedules_depend_on_it_is_recorded_invalid(tmp_path):
+    """The reformer's default set-points are relative to its own nominal outputs, which a tube diameter
+    changes: such a design cannot share the batch's scenario and is recorded invalid, not run with the
+    reference design's schedules (oracle: the scenario each design would get on its own)."""
+    scen = tmp_path / "reformer.toml"
+    scen.write_text('params = "garcia2012"\n[controller]\nstructure = 1\n'
+                    '[simulation]\nduration = 2.0\nsolver = "rosenbrock"\nrtol = 1e-6\natol = 1e-10\n')
+    p = tmp_path / "s.toml"
+    p.write_text(f'scenario = "{scen}"\nchunk_size = 2\n[vary."plant.tube_diameter"]\nvalues = [0.10, 0.12]\n')
+    run_sweep(load_sweep(p), tmp_path / "o", progress=False)
+    df = read_results(tmp_path / "o").set_index("plant.tube_diameter")
+    assert df.loc[0.10, "status"] == "ok"
+    assert df.loc[0.12, "status"] == "invalid" and "schedules" in df.loc[0.12, "message"]

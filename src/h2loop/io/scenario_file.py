@@ -39,7 +39,7 @@ from ..core.parameters import ParameterSet
 from ..core.scenario import SOLVERS, Scenario, SolverOptions
 from ..core.signal import Constant, PiecewiseLinear, Ramp, Step, Steps
 
-__all__ = ["ScenarioSpec", "load_scenario", "parse_overrides", "apply_overrides"]
+__all__ = ["ScenarioSpec", "load_scenario", "parse_overrides", "apply_overrides", "flatten"]
 
 _TOP = ("params", "description", "plant", "controller", "signals", "initial", "simulation")
 
@@ -154,11 +154,12 @@ def apply_overrides(data: dict, overrides: dict) -> dict:
     return data
 
 
-def _flatten(d, prefix=""):
+def flatten(d, prefix=""):
+    """``(dotted key, value)`` of every leaf of a nested table."""
     for k, v in d.items():
         key = f"{prefix}.{k}" if prefix else k
         if isinstance(v, dict):
-            yield from _flatten(v, key)
+            yield from flatten(v, key)
         else:
             yield key, v
 
@@ -212,7 +213,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
         sec = data.get(section, {})
         if not isinstance(sec, dict):
             raise ScenarioError(f"{section} must be a table, e.g. [{section}.stack]")
-        for key, value in _flatten(sec, section):
+        for key, value in flatten(sec, section):
             if key not in ps.parameters:
                 close = difflib.get_close_matches(key, list(ps.keys()), n=3, cutoff=0.6)
                 raise UnknownNameError(f"parameter of set {ps.name!r}", key, close or ps.keys())

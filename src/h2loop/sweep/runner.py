@@ -52,18 +52,25 @@ def _skeleton(system):
 def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
     """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design."""
     ref_system, scenario = prepare(spec.base) if ref is None else ref
+    ref_schedule = (scenario.signals, scenario.initial_state)
     ref_static = _skeleton(ref_system)
     ref_tree = jax.tree_util.tree_structure(_params_of(ref_system))
     rows, valid, trees = [], [], []
     for design in chunk:
         row = {"key": design_key(spec.fingerprint, design), **design, "status": "ok", "message": ""}
         try:
-            system, _ = prepare(spec.base, spec.base.params.with_overrides(design))
+            system, own = prepare(spec.base, spec.base.params.with_overrides(design))
             tree = _params_of(system)
             static = _skeleton(system)
             if jax.tree_util.tree_structure(tree) != ref_tree or not eqx.tree_equal(static, ref_static):
                 raise H2loopError("this design changes the structure of the system (not only numbers); "
                                   "sweep it in separate sweeps")
+            # the batch shares one scenario: a design whose default schedules or initial state depend on its
+            # parameters (e.g. set-points relative to its own nominal point) cannot run in it
+            if not eqx.tree_equal((own.signals, own.initial_state), ref_schedule):
+                raise H2loopError("this design changes the scenario's schedules or initial state (they depend "
+                                  "on its parameters); give them explicitly in the scenario's [signals] and "
+                                  "[initial] tables")
         except H2loopError as e:
             row.update(status="invalid", message=str(e))
             rows.append(row)

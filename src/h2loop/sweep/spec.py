@@ -36,7 +36,7 @@ from typing import Literal
 import pydantic
 
 from ..core.errors import ParameterError, ScenarioError, UnknownNameError
-from ..io.scenario_file import ScenarioSpec, apply_overrides, scenario_from_dict
+from ..io.scenario_file import ScenarioSpec, apply_overrides, flatten, scenario_from_dict
 
 __all__ = ["SweepSpec", "load_sweep", "VaryRange", "Keep"]
 
@@ -99,16 +99,8 @@ class SweepSpec:
     @property
     def fingerprint(self) -> str:
         """Hash of the scenario with the sweep's overrides: part of every design's key."""
-        return hashlib.sha256(repr(sorted(_flat(self.base_data))).encode()).hexdigest()[:16]
-
-
-def _flat(d, prefix=""):
-    for k, v in d.items():
-        key = f"{prefix}.{k}" if prefix else k
-        if isinstance(v, dict):
-            yield from _flat(v, key)
-        else:
-            yield key, repr(v)
+        items = sorted((k, repr(v)) for k, v in flatten(self.base_data))
+        return hashlib.sha256(repr(items).encode()).hexdigest()[:16]
 
 
 def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
