@@ -35,6 +35,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..core import fastmath
+from ..core.compiler import ENGINE_COMPILER_OPTIONS
 from ..core.errors import ParameterError
 from ..core.plant import AbstractPlant
 from ..core.variable import Variable, variables
@@ -167,7 +169,7 @@ class Bicycle(AbstractPlant):
         v_s = s["cells"] * v_cell
         u_a = d * v_s
         di_a = motor_eqs.armature_current_rate(i_a, u_a, omega, motor)
-        tau_c = bike["crank_length"] * p["rider"]["pedal_force"] * jnp.abs(jnp.cos(theta))
+        tau_c = bike["crank_length"] * p["rider"]["pedal_force"] * jnp.abs(fastmath.cos(theta))
         inv_gamma = 1.0 / bike["gear_ratio"]
         t_r = tau_c * inv_gamma
         m = bike["mass"] + p["rider"]["mass"]
@@ -215,7 +217,7 @@ def _select(q, outputs):
     return jnp.stack([q[v.label] if v.label in q else q[v.name] for v in outputs])
 
 
-@eqx.filter_jit
+@eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
 def _outputs_on_rows(plant, t, x, u, p, batched):
     def one(t, x, u, p):
         return jax.vmap(lambda a, b, c: _select(plant.terms(a, b, c, p), ALL_OUTPUTS))(t, x, u)
@@ -235,13 +237,13 @@ def output_columns(plant: Bicycle, columns: Mapping, params=None) -> dict:
     params : pytree, optional
         The plant parameters of the run (with a leading axis of ``N`` for a batch); default ``plant.params``.
     """
-    t = jnp.asarray(columns["time [s]"])
-    x = jnp.stack([jnp.asarray(columns[v.label]) for v in plant.states], axis=-1)
-    u = jnp.stack([jnp.asarray(columns[v.label]) for v in plant.inputs], axis=-1)
+    t = np.asarray(columns["time [s]"], dtype=float)
+    x = np.stack([np.asarray(columns[v.label], dtype=float) for v in plant.states], axis=-1)
+    u = np.stack([np.asarray(columns[v.label], dtype=float) for v in plant.inputs], axis=-1)
     batched = t.ndim == 2
     p = plant.params if params is None else params
-    p = jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=float), p)
-    if batched and jax.tree_util.tree_leaves(p)[0].ndim == 0:
-        p = jax.tree_util.tree_map(lambda a: jnp.broadcast_to(a, t.shape[:1]), p)
+    p = jax.tree_util.tree_map(lambda a: np.asarray(a, dtype=float), p)
+    if batched and np.ndim(jax.tree_util.tree_leaves(p)[0]) == 0:
+        p = jax.tree_util.tree_map(lambda a: np.broadcast_to(a, t.shape[:1]), p)
     out = np.asarray(_outputs_on_rows(plant, t, x, u, p, batched))
     return {v.label: out[..., i] for i, v in enumerate(ALL_OUTPUTS)}

@@ -39,6 +39,7 @@ from collections.abc import Mapping
 import jax.numpy as jnp
 import numpy as np
 
+from ..core import fastmath
 from ..core.errors import ParameterError
 
 __all__ = [
@@ -158,14 +159,15 @@ def cell_voltage_rhs(j, sp):
     """Cell voltage [V] for the right-hand side: no checks, ``j`` clamped to ``0.999 j_L`` in the losses.
 
     The same equations as :func:`cell_voltage`, arranged for speed: the logarithms are split so that the
-    parameter-only terms (``ln j_0``, ``ln j_L``, ``E_N``) are loop invariants and no division remains.
+    parameter-only terms (``ln j_0``, ``ln j_L``, ``E_N``) are loop invariants and no division remains; the
+    current-dependent ones use :func:`h2loop.core.fastmath.log` (vectorisable in a batch).
     """
     R, F = _RF(sp)
     jl = sp["limiting_current_density"]
     j = jnp.minimum(j, J_CLAMP * jl)
     b = R * sp["temperature"] / (sp["transfer_coefficient"] * sp["electrons"] * F)
-    v_act = b * (jnp.log(j + sp["crossover_current_density"]) - jnp.log(sp["exchange_current_density"]))
-    v_conc = sp["concentration_coefficient"] * (jnp.log(jl) - jnp.log(jl - j))
+    v_act = b * (fastmath.log(j + sp["crossover_current_density"]) - jnp.log(sp["exchange_current_density"]))
+    v_conc = sp["concentration_coefficient"] * (jnp.log(jl) - fastmath.log(jl - j))
     return nernst_voltage(sp) - v_act - ohmic_loss(j, sp) - v_conc
 
 

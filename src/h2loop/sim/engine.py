@@ -19,6 +19,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from ..core import fastmath
 from .plan import Plan
 from .rk4 import rk4_advance
 
@@ -34,7 +35,7 @@ STATUS_MESSAGES = {
 
 def _advance(plant, plan: Plan):
     if plan.method == "rk4":
-        return rk4_advance(plant, plan.steps_per_tick)
+        return rk4_advance(plant, plan.steps_per_tick, pack_invariants=not plan.batched)
     if plan.method == "rosenbrock":
         from .block_rosenbrock import block_rosenbrock_advance
 
@@ -45,7 +46,15 @@ def _advance(plant, plan: Plan):
 
 
 def run(plant, controllers, signals, pp, cps, plan: Plan):
-    """Run one simulation; return ``(rows, status, fail_tick)`` with ``rows`` of shape (n_logs + 1, n_cols)."""
+    """Run one simulation; return ``(rows, status, fail_tick)`` with ``rows`` of shape (n_logs + 1, n_cols).
+
+    Traced with the vectorisable ``log``/``cos`` of :mod:`h2loop.core.fastmath` when ``plan.batched``.
+    """
+    with fastmath.vector_math(plan.batched):
+        return _run(plant, controllers, signals, pp, cps, plan)
+
+
+def _run(plant, controllers, signals, pp, cps, plan: Plan):
     advance = _advance(plant, plan)
     tick = plan.tick
     state_names = [v.name for v in plant.states]

@@ -32,6 +32,10 @@ class Plan:
     columns: tuple[str, ...]
     extra_keys: tuple[str, ...]
     initial: tuple[tuple[int, float], ...]
+    batched: bool = False
+    """Traced for a batch of designs (``vmap``): the right-hand side's invariants are left to XLA's hoisting
+    (over a batch they are contiguous vectors) instead of packed (:mod:`.hoist`), and ``log``/``cos`` of
+    :mod:`h2loop.core.fastmath` take their vectorisable form."""
 
 
 def make_plan(plant, controllers, scenario: Scenario) -> Plan:

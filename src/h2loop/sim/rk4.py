@@ -16,10 +16,12 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from .hoist import split
+
 __all__ = ["rk4_advance"]
 
 
-def rk4_advance(plant, steps_per_tick: int):
+def rk4_advance(plant, steps_per_tick: int, pack_invariants: bool = True):
     """Return ``advance(t0, dt, x, u, p) -> (x1, status)`` integrating ``plant.f`` over ``[t0, t0 + dt]``.
 
     Parameters
@@ -27,18 +29,31 @@ def rk4_advance(plant, steps_per_tick: int):
     plant : AbstractPlant
     steps_per_tick : int
         Number ``m`` of equal RK4 steps per tick (the loop is not unrolled: see the module note).
+    pack_invariants : bool
+        Evaluate what depends only on the parameters and the held inputs once per tick, packed into one
+        vector (:func:`.hoist.split`); otherwise XLA hoists it by itself.
     """
     m = int(steps_per_tick)
 
     def advance(t0, dt, x, u, p):
         h = dt / m
+        # what depends only on (p, u) is computed once per tick, packed in one vector (see .hoist)
+        if pack_invariants:
+            pre, post = split(lambda inv, var: plant.f(var[0], var[1], inv[1], inv[0]), (p, u), (t0, x))
+            c = pre((p, u))
+
+            def f(t, x):
+                return post(c, (t, x))
+        else:
+            def f(t, x):
+                return plant.f(t, x, u, p)
 
         def body(j, x):
             t = t0 + j * h
-            k1 = plant.f(t, x, u, p)
-            k2 = plant.f(t + 0.5 * h, x + 0.5 * h * k1, u, p)
-            k3 = plant.f(t + 0.5 * h, x + 0.5 * h * k2, u, p)
-            k4 = plant.f(t + h, x + h * k3, u, p)
+            k1 = f(t, x)
+            k2 = f(t + 0.5 * h, x + 0.5 * h * k1)
+            k3 = f(t + 0.5 * h, x + 0.5 * h * k2)
+            k4 = f(t + h, x + h * k3)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             return plant.constrain(x, p)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Sequence
 
@@ -10,6 +11,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.compiler import ENGINE_COMPILER_OPTIONS
 from ..core.controller import AbstractController
 from ..core.errors import H2loopError, SimulationError
 from ..core.plant import AbstractPlant
@@ -31,17 +33,23 @@ def _controllers(controller) -> tuple:
     raise H2loopError(f"controller must be an AbstractController or a sequence of them, not {controller!r}")
 
 
+def _as_array(a):
+    # numpy for plain numbers (jnp.asarray costs a dispatch per leaf); JAX arrays and tracers stay JAX
+    if isinstance(a, jax.Array):
+        return a if a.dtype == jnp.result_type(float) or a.dtype == bool else jnp.asarray(a, dtype=float)
+    return np.asarray(a) if isinstance(a, (bool, np.bool_)) else np.asarray(a, dtype=float)
+
+
 def _as_arrays(tree):
-    return jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=float) if not isinstance(a, bool)
-                                  else jnp.asarray(a), tree)
+    return jax.tree_util.tree_map(_as_array, tree)
 
 
-@eqx.filter_jit
+@eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
 def _run_single(plant, controllers, signals, pp, cps, plan):
     return run(plant, controllers, signals, pp, cps, plan)
 
 
-@eqx.filter_jit
+@eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
 def _run_batch(plant, controllers, signals, pp, cps, plan, axes):
     return jax.vmap(lambda a, b: run(plant, controllers, signals, a, b, plan), in_axes=axes)(pp, cps)
 
@@ -123,6 +131,7 @@ def batch(plant, controller=None, scenario: Scenario | None = None, *, plant_par
     if len(sizes) != 1:
         raise H2loopError(f"batched parameters need one common leading axis; found lengths {sorted(sizes)}")
     t0 = time.perf_counter()
+    plan = dataclasses.replace(plan, batched=True)
     rows, status, fail = _run_batch(plant, ctrls, dict(scenario.signals), pp, cps, plan, axes)
     rows = np.asarray(rows)
     wall = time.perf_counter() - t0

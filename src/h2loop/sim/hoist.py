@@ -1,0 +1,112 @@
+"""Loop-invariant hoisting into one packed vector: ``fun(inv, var)`` split into ``pre(inv)`` and ``post(c, var)``.
+
+Inside a loop a right-hand side is evaluated many times with the same parameters (and, within a tick, the same
+held inputs). :func:`split` traces ``fun`` once, evaluates every operation that depends only on ``inv`` in
+``pre`` and packs the values the rest needs into a single float vector ``c``; ``post(c, var)`` does the rest,
+reading its inputs from ``c`` by static slices. ``post(pre(inv), var) == fun(inv, var)`` exactly (the same
+operations on the same numbers, only in another place).
+
+Performance note (XLA on CPU): XLA hoists loop invariants by itself, but leaves each hoisted value in its own
+buffer, and a loop-body kernel reading thirty such scalars costs the thunk executor several times more per
+call than one reading a single vector (the 120 s bicycle scenario: the RK4 loop 52 → 33 ms).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax.extend import core as jcore
+
+__all__ = ["split"]
+
+
+def _is_var(v) -> bool:
+    return not isinstance(v, jcore.Literal)
+
+
+def _eval(eqns, env: dict, outvars) -> list:
+    """Evaluate ``eqns`` with the inputs in ``env``; return the values of ``outvars``."""
+    ins = list(env)
+    info = jcore.DebugInfo("h2loop.sim.hoist", "split", tuple(f"in{i}" for i in range(len(ins))),
+                           tuple(f"out{i}" for i in range(len(outvars))))
+    jaxpr = jcore.Jaxpr([], ins, list(outvars), list(eqns), debug_info=info)
+    return jax.core.eval_jaxpr(jaxpr, [], *[env[v] for v in ins])
+
+
+def split(fun, inv, var):
+    """Split ``fun(inv, var)`` into ``(pre, post)`` with ``post(pre(inv), var) == fun(inv, var)``.
+
+    Parameters
+    ----------
+    fun : callable
+        ``fun(inv, var) -> pytree``, traceable by JAX.
+    inv, var : pytree
+        Example arguments (values or tracers: only shapes and dtypes are used). ``inv`` holds what stays the
+        same across the loop, ``var`` what changes.
+
+    Returns
+    -------
+    pre : callable
+        ``pre(inv) -> c``, a 1-d float vector of every invariant value that the varying part reads.
+    post : callable
+        ``post(c, var)``, the varying part.
+    """
+    closed = jax.make_jaxpr(fun)(inv, var)
+    jaxpr = closed.jaxpr
+    out_tree = jax.tree_util.tree_structure(jax.eval_shape(fun, inv, var))
+    n_inv = len(jax.tree_util.tree_leaves(inv))
+    consts = dict(zip(jaxpr.constvars, closed.consts, strict=True))
+    varying = set(jaxpr.invars[n_inv:])
+    inv_eqns, var_eqns = [], []
+    for eqn in jaxpr.eqns:
+        if eqn.effects or any(_is_var(v) and v in varying for v in eqn.invars):
+            var_eqns.append(eqn)
+            varying.update(eqn.outvars)
+        else:
+            inv_eqns.append(eqn)
+    dtype = jnp.result_type(float)
+    packed, direct, seen = [], [], set()  # invariant values the varying part reads: packed or passed as they are
+    for v in [w for e in var_eqns for w in e.invars] + list(jaxpr.outvars):
+        if not _is_var(v) or v in varying or v in seen:
+            continue
+        seen.add(v)
+        small = v not in consts and (jnp.issubdtype(v.aval.dtype, jnp.floating) and
+                                     jnp.finfo(v.aval.dtype).bits <= jnp.finfo(dtype).bits
+                                     or jnp.issubdtype(v.aval.dtype, jnp.bool_)
+                                     or jnp.issubdtype(v.aval.dtype, jnp.integer)
+                                     and jnp.iinfo(v.aval.dtype).bits <= 32)
+        (packed if small else direct).append(v)
+    layout, offset = [], 0
+    for v in packed:
+        size = int(np.prod(v.aval.shape, dtype=int))
+        layout.append((v, offset, size))
+        offset += size
+    n_direct_consts = [v for v in direct if v in consts]
+    n_direct_other = [v for v in direct if v not in consts]
+
+    def pre(inv_):
+        env = dict(consts)
+        env.update(zip(jaxpr.invars[:n_inv], jax.tree_util.tree_leaves(inv_), strict=True))
+        values = _eval(inv_eqns, env, packed + n_direct_other) if inv_eqns else \
+            [env[v] for v in packed + n_direct_other]
+        flat = [jnp.ravel(jnp.asarray(a).astype(dtype)) for a in values[:len(packed)]]
+        c = jnp.concatenate(flat) if flat else jnp.zeros((0,), dtype)
+        return (c, *values[len(packed):]) if n_direct_other else c
+
+    def post(c, var_):
+        if n_direct_other:
+            c, *others = c
+        else:
+            others = []
+        env = {v: consts[v] for v in n_direct_consts}
+        env.update(zip(n_direct_other, others, strict=True))
+        for v, o, s in layout:
+            env[v] = jnp.reshape(c[o:o + s], v.aval.shape).astype(v.aval.dtype)
+        env.update(zip(jaxpr.invars[n_inv:], jax.tree_util.tree_leaves(var_), strict=True))
+        wanted = [v for v in jaxpr.outvars if _is_var(v)]
+        values = dict(zip(wanted, _eval(var_eqns, env, wanted), strict=True))
+        outs = [values[v] if _is_var(v) else jnp.asarray(v.val, v.aval.dtype) for v in jaxpr.outvars]
+        return jax.tree_util.tree_unflatten(out_tree, outs)
+
+    return pre, post
