@@ -36,7 +36,6 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..core import fastmath
-from ..core.compiler import ENGINE_COMPILER_OPTIONS
 from ..core.errors import ParameterError
 from ..core.plant import AbstractPlant
 from ..core.variable import Variable, variables
@@ -153,8 +152,12 @@ class Bicycle(AbstractPlant):
             self.outputs = tuple(chosen)
 
     # -- the equations --------------------------------------------------------------------------------
-    def terms(self, t, x, u, p) -> dict:
-        """Every intermediate quantity of the model at ``(t, x, u)``, SI units, by name."""
+    def terms(self, t, x, u, p, xp=jnp) -> dict:
+        """Every intermediate quantity of the model at ``(t, x, u)``, SI units, by name.
+
+        ``x[i]`` and ``u[i]`` may be arrays of samples; ``xp`` is the array namespace (``jax.numpy``, or
+        ``numpy`` for :func:`output_columns`).
+        """
         c, bike, motor, s = p["constants"], p["bike"], p["motor"], p["stack"]
         sp = {**s, "gas_constant": c["gas_constant"], "faraday": c["faraday"]}
         v, i_a, theta = x[1], x[2], x[3]
@@ -162,22 +165,23 @@ class Bicycle(AbstractPlant):
         r_w = bike["wheel_radius"]
         inv_rw = 1.0 / r_w  # divisions by parameters become loop-invariant reciprocals
         omega = v * inv_rw
-        i_pos = jnp.maximum(i_a, 0.0)
-        i_st = motor_eqs.stack_current(d, i_a, p["converter"]["efficiency"])
+        i_pos = xp.maximum(i_a, 0.0)
+        i_st = motor_eqs.stack_current(d, i_a, p["converter"]["efficiency"], xp)
         j = i_st * (1.0 / s["cell_area"])
-        v_cell = stack_eqs.cell_voltage_rhs(j, sp)
+        v_cell = stack_eqs.cell_voltage_rhs(j, sp, xp)
         v_s = s["cells"] * v_cell
         u_a = d * v_s
-        di_a = motor_eqs.armature_current_rate(i_a, u_a, omega, motor)
-        tau_c = bike["crank_length"] * p["rider"]["pedal_force"] * jnp.abs(fastmath.cos(theta))
+        di_a = motor_eqs.armature_current_rate(i_a, u_a, omega, motor, xp)
+        cos = fastmath.cos if xp is jnp else xp.cos
+        tau_c = bike["crank_length"] * p["rider"]["pedal_force"] * xp.abs(cos(theta))
         inv_gamma = 1.0 / bike["gear_ratio"]
         t_r = tau_c * inv_gamma
         m = bike["mass"] + p["rider"]["mass"]
         mg = m * c["gravity"]
         f_s = mg * grade
-        f_r = mg * bike["rolling_coefficient"] / jnp.sqrt(1.0 + grade * grade)
+        f_r = mg * bike["rolling_coefficient"] / xp.sqrt(1.0 + grade * grade)
         v_rel = v + p["air"]["wind_speed"]
-        f_w = 0.5 * p["air"]["density"] * bike["drag_area"] * v_rel * jnp.abs(v_rel)
+        f_w = 0.5 * p["air"]["density"] * bike["drag_area"] * v_rel * xp.abs(v_rel)
         drive = (t_r + motor["back_emf_constant"] * i_pos - motor["viscous_friction"] * omega) * inv_rw
         inv_m_eff = 1.0 / (m + motor["inertia"] * inv_rw * inv_rw)
         dv = (drive - f_s - f_w - f_r) * inv_m_eff
@@ -186,7 +190,7 @@ class Bicycle(AbstractPlant):
             "speed": v, "omega": omega, "i_pos": i_pos, "di_a": di_a, "theta_rate": omega * inv_gamma,
             "stack current": i_st, "current density": j, "cell voltage": v_cell, "stack voltage": v_s,
             "stack power": v_s * i_st, "armature voltage": u_a, "crank torque": tau_c, "rider torque": t_r,
-            "motor torque": motor_eqs.hub_torque(i_a, omega, dv * inv_rw, motor),
+            "motor torque": motor_eqs.hub_torque(i_a, omega, dv * inv_rw, motor, xp),
             "acceleration": dv, "propulsion force": m * dv + f_s + f_w + f_r,
             "slope force": f_s, "wind force": f_w, "rolling force": f_r, "hydrogen consumption": n_h2,
             "hydrogen flow [lpm]": stack_eqs.hydrogen_flow_lpm(i_st, sp),
@@ -217,16 +221,11 @@ def _select(q, outputs):
     return jnp.stack([q[v.label] if v.label in q else q[v.name] for v in outputs])
 
 
-@eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
-def _outputs_on_rows(plant, t, x, u, p, batched):
-    def one(t, x, u, p):
-        return jax.vmap(lambda a, b, c: _select(plant.terms(a, b, c, p), ALL_OUTPUTS))(t, x, u)
-
-    return jax.vmap(one)(t, x, u, p) if batched else one(t, x, u, p)
-
-
 def output_columns(plant: Bicycle, columns: Mapping, params=None) -> dict:
     """Every output of :data:`ALL_OUTPUTS` evaluated on logged samples, as ``{label: array}``.
+
+    The same equations as :meth:`Bicycle.terms` evaluated with numpy (nothing to compile; the C library's
+    ``log`` and ``cos``, as in a single run).
 
     Parameters
     ----------
@@ -238,12 +237,13 @@ def output_columns(plant: Bicycle, columns: Mapping, params=None) -> dict:
         The plant parameters of the run (with a leading axis of ``N`` for a batch); default ``plant.params``.
     """
     t = np.asarray(columns["time [s]"], dtype=float)
-    x = np.stack([np.asarray(columns[v.label], dtype=float) for v in plant.states], axis=-1)
-    u = np.stack([np.asarray(columns[v.label], dtype=float) for v in plant.inputs], axis=-1)
-    batched = t.ndim == 2
+    x = np.stack([np.asarray(columns[v.label], dtype=float) for v in plant.states])
+    u = np.stack([np.asarray(columns[v.label], dtype=float) for v in plant.inputs])
     p = plant.params if params is None else params
     p = jax.tree_util.tree_map(lambda a: np.asarray(a, dtype=float), p)
-    if batched and np.ndim(jax.tree_util.tree_leaves(p)[0]) == 0:
-        p = jax.tree_util.tree_map(lambda a: np.broadcast_to(a, t.shape[:1]), p)
-    out = np.asarray(_outputs_on_rows(plant, t, x, u, p, batched))
-    return {v.label: out[..., i] for i, v in enumerate(ALL_OUTPUTS)}
+    if t.ndim == 2:  # per-design parameters against (design, sample) columns
+        p = jax.tree_util.tree_map(lambda a: np.reshape(a, (-1, 1)) if np.ndim(a) else a, p)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # NaN rows of failed designs
+        q = plant.terms(t, x, u, p, xp=np)
+    return {v.label: np.broadcast_to(q[v.label] if v.label in q else q[v.name], t.shape).astype(float)
+            for v in ALL_OUTPUTS}

@@ -53,7 +53,7 @@ def check_motor(motor: Mapping) -> dict:
     return out
 
 
-def armature_current_rate(i_a, u_a, omega, motor):
+def armature_current_rate(i_a, u_a, omega, motor, xp=jnp):
     """di_a/dt [A/s] of eq. 9 with the one-quadrant rule (0 while the diode blocks).
 
     Parameters
@@ -69,23 +69,23 @@ def armature_current_rate(i_a, u_a, omega, motor):
     """
     emf = motor["back_emf_constant"] * omega
     rate = (u_a - motor["resistance"] * i_a - emf) * (1.0 / motor["inductance"])
-    return jnp.where((i_a <= 0.0) & (u_a <= emf), 0.0, rate)
+    return xp.where((i_a <= 0.0) & (u_a <= emf), 0.0, rate)
 
 
-def electromagnetic_torque(i_a, motor):
+def electromagnetic_torque(i_a, motor, xp=jnp):
     """``K_b i_a⁺`` [N·m] (eq. 10, no reverse torque through the one-quadrant converter)."""
-    return motor["back_emf_constant"] * jnp.maximum(i_a, 0.0)
+    return motor["back_emf_constant"] * xp.maximum(i_a, 0.0)
 
 
-def hub_torque(i_a, omega, domega_dt, motor):
+def hub_torque(i_a, omega, domega_dt, motor, xp=jnp):
     """Net motor torque at the hub ``T_m = K_b i_a⁺ − B_1 ω_m − J dω_m/dt`` [N·m] (eq. 10)."""
-    return (electromagnetic_torque(i_a, motor) - motor["viscous_friction"] * omega
+    return (electromagnetic_torque(i_a, motor, xp) - motor["viscous_friction"] * omega
             - motor["inertia"] * domega_dt)
 
 
-def stack_current(d, i_a, converter_efficiency):
+def stack_current(d, i_a, converter_efficiency, xp=jnp):
     """Stack current drawn by the converter ``I_st = d i_a⁺ / η_dc`` [A] (power balance)."""
-    return d * jnp.maximum(i_a, 0.0) * (1.0 / converter_efficiency)
+    return d * xp.maximum(i_a, 0.0) * (1.0 / converter_efficiency)
 
 
 def clamp_current(i_a):

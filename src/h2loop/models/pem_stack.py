@@ -155,20 +155,22 @@ def _cell(j, sp, xp):
             - concentration_loss(j, sp, xp))
 
 
-def cell_voltage_rhs(j, sp):
+def cell_voltage_rhs(j, sp, xp=jnp):
     """Cell voltage [V] for the right-hand side: no checks, ``j`` clamped to ``0.999 j_L`` in the losses.
 
     The same equations as :func:`cell_voltage`, arranged for speed: the logarithms are split so that the
     parameter-only terms (``ln j_0``, ``ln j_L``, ``E_N``) are loop invariants and no division remains; the
-    current-dependent ones use :func:`h2loop.core.fastmath.log` (vectorisable in a batch).
+    current-dependent ones use :func:`h2loop.core.fastmath.log` (vectorisable in a batch). ``xp`` is the
+    array namespace (``jax.numpy``, or ``numpy`` to evaluate logged samples without compiling).
     """
     R, F = _RF(sp)
     jl = sp["limiting_current_density"]
-    j = jnp.minimum(j, J_CLAMP * jl)
+    j = xp.minimum(j, J_CLAMP * jl)
+    log = fastmath.log if xp is jnp else xp.log
     b = R * sp["temperature"] / (sp["transfer_coefficient"] * sp["electrons"] * F)
-    v_act = b * (fastmath.log(j + sp["crossover_current_density"]) - jnp.log(sp["exchange_current_density"]))
-    v_conc = sp["concentration_coefficient"] * (jnp.log(jl) - fastmath.log(jl - j))
-    return nernst_voltage(sp) - v_act - ohmic_loss(j, sp) - v_conc
+    v_act = b * (log(j + sp["crossover_current_density"]) - xp.log(sp["exchange_current_density"]))
+    v_conc = sp["concentration_coefficient"] * (xp.log(jl) - log(jl - j))
+    return nernst_voltage(sp, xp) - v_act - ohmic_loss(j, sp) - v_conc
 
 
 # -- stand-alone, validated --------------------------------------------------------------------------
