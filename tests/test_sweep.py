@@ -191,3 +191,30 @@ def test_a_design_whose_default_schedules_depend_on_it_is_recorded_invalid(tmp_p
     df = read_results(tmp_path / "o").set_index("plant.tube_diameter")
     assert df.loc[0.10, "status"] == "ok"
     assert df.loc[0.12, "status"] == "invalid" and "schedules" in df.loc[0.12, "message"]
+
+
+def test_bicycle_sweep_by_batch_hooks_equals_single_runs(tmp_path):
+    """Oracle: single ``simulate`` runs with the per-design postprocess and summary. The sweep scores the
+    bicycle's designs through the system's batch hooks (blocks of designs at once); the numbers must agree."""
+    p = tmp_path / "bike.toml"
+    p.write_text(f'scenario = "{ROOT / "scenarios" / "hung2020_flat.toml"}"\nmethod = "grid"\nchunk_size = 20\n'
+                 '[set]\n"simulation.duration" = 4.0\n'
+                 '[vary."plant.stack.cells"]\nvalues = [12.0, 25.0, 40.0]\n'
+                 '[vary."plant.stack.fuel_pressure"]\nvalues = [1.0, 3.5]\n'
+                 '[keep]\nmetrics = ["final distance [m]", "max propulsion force [N]", "max stack power [W]",'
+                 ' "final/stack current [A]"]\ntrajectories = ["propulsion force [N]"]\nevery = 50\n')
+    spec = load_sweep(p)
+    rep = run_sweep(spec, tmp_path / "o", progress=False)
+    assert rep.computed == 6 and rep.failed == 0
+    df = read_results(tmp_path / "o").set_index("key")
+    for d in designs(spec):
+        system, scenario = prepare(spec.base, spec.base.params.with_overrides(d))
+        assert system.summarize_batch is not None
+        tr = system.postprocess(h2loop.simulate(system.plant, system.controllers, scenario))
+        m = system.summarize(tr)
+        row = df.loc[design_key(spec.fingerprint, d)]
+        for key in ("final distance [m]", "max propulsion force [N]", "max stack power [W]"):
+            assert row[f"metric:{key}"] == pytest.approx(m[key], rel=1e-12)
+        assert row["metric:final/stack current [A]"] == pytest.approx(tr["stack current [A]"][-1], rel=1e-12)
+        np.testing.assert_allclose(row["trajectory:propulsion force [N]"], tr["propulsion force [N]"][::50],
+                                   rtol=1e-12)

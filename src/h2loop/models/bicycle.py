@@ -245,5 +245,8 @@ def output_columns(plant: Bicycle, columns: Mapping, params=None) -> dict:
         p = jax.tree_util.tree_map(lambda a: np.reshape(a, (-1, 1)) if np.ndim(a) else a, p)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # NaN rows of failed designs
         q = plant.terms(t, x, u, p, xp=np)
-    return {v.label: np.broadcast_to(q[v.label] if v.label in q else q[v.name], t.shape).astype(float)
-            for v in ALL_OUTPUTS}
+    out = {}
+    for v in ALL_OUTPUTS:
+        a = np.asarray(q[v.label] if v.label in q else q[v.name], dtype=float)
+        out[v.label] = a if a.shape == t.shape else np.broadcast_to(a, t.shape).copy()
+    return out

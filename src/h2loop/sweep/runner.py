@@ -16,6 +16,7 @@ import jax
 import numpy as np
 
 from ..core.errors import H2loopError
+from ..core.trajectory import Trajectory
 from ..io.run import prepare
 from ..sim import batch, stack, status_message
 from .designs import design_key
@@ -87,6 +88,7 @@ def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
     traj = batch(ref_system.plant, ref_system.controllers, scenario, plant_params=pp,
                  controller_params=cps if ref_system.controllers else None)
     keep = spec.keep
+    scores = _batch_scores(ref_system, traj, pp, keep.trajectories)
     for j, i in enumerate(valid):
         row = rows[i]
         code = int(np.asarray(traj.status)[j])
@@ -95,11 +97,16 @@ def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
             when = f" at t = {t_fail:g} s" if math.isfinite(t_fail) else ""
             row.update(status="failed", message=f"simulation failed{when}: {status_message(code)}")
             continue
-        tj = traj.design(j)
-        if ref_system.postprocess is not None:
-            tj = ref_system.postprocess(tj)
-        metrics = flatten_metrics(ref_system.summarize(tj)) if ref_system.summarize else {}
-        metrics |= {f"final/{k}": float(v[-1]) for k, v in tj.columns.items()}
+        if scores is not None:
+            tj_columns = None
+            metrics = {k: float(v[j]) for k, v in scores[0].items()}
+        else:
+            tj = traj.design(j)
+            if ref_system.postprocess is not None:
+                tj = ref_system.postprocess(tj)
+            tj_columns = tj.columns
+            metrics = flatten_metrics(ref_system.summarize(tj)) if ref_system.summarize else {}
+            metrics |= {f"final/{k}": float(v[-1]) for k, v in tj.columns.items()}
         if keep.metrics is not None:
             missing = [m for m in keep.metrics if m not in metrics]
             if missing:
@@ -111,5 +118,33 @@ def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
             row["message"] = f"undefined metric(s) {undefined} (NaN)"
         row.update({f"metric:{k}": v for k, v in metrics.items()})
         for name in keep.trajectories:
-            row[f"trajectory:{name}"] = np.asarray(tj[name])[:: keep.every].tolist()
+            column = scores[1][name][j] if tj_columns is None else tj_columns[name]
+            row[f"trajectory:{name}"] = np.asarray(column)[:: keep.every].tolist()
     return rows
+
+
+def _batch_scores(system, traj, pp, keep_columns, block: int = 16):
+    """``(metrics, columns)`` of the whole batch by the system's batch hooks, or None without them.
+
+    The hooks run on blocks of ``block`` designs: their temporaries then stay in cache instead of allocating
+    arrays of the whole chunk (4-5x faster for the bicycle's 250 designs x 12,001 samples). ``columns`` holds
+    only ``keep_columns``.
+    """
+    if system.summarize_batch is None or (system.postprocess is not None and system.postprocess_batch is None):
+        return None
+    metrics, kept = {}, {name: [] for name in keep_columns}
+    n = int(np.shape(traj.status)[0])
+    for b0 in range(0, n, block):
+        part = slice(b0, min(b0 + block, n))
+        sub = Trajectory({k: np.asarray(v)[part] for k, v in traj.columns.items()}, np.asarray(traj.status)[part],
+                         dict(traj.meta))
+        if system.postprocess_batch is not None:
+            sub = system.postprocess_batch(sub, jax.tree_util.tree_map(lambda a, part=part: np.asarray(a)[part], pp))
+        scores = {k: np.asarray(v, dtype=float) for k, v in system.summarize_batch(sub).items()}
+        scores |= {f"final/{k}": np.asarray(v, dtype=float)[:, -1] for k, v in sub.columns.items()}
+        for k, v in scores.items():
+            metrics.setdefault(k, []).append(v)
+        for name in keep_columns:
+            kept[name].append(np.asarray(sub[name]))
+    return ({k: np.concatenate(v) for k, v in metrics.items()},
+            {k: np.concatenate(v) for k, v in kept.items()})

@@ -37,6 +37,11 @@ class System:
         ``summarize(trajectory) -> dict`` of scalar metrics written to ``summary.json``.
     postprocess : callable, optional
         ``postprocess(trajectory) -> trajectory`` adding derived columns (e.g. edge units).
+    postprocess_batch, summarize_batch : callable, optional
+        The same for a whole batch at once, which sweeps use when given:
+        ``postprocess_batch(trajectory, plant_params) -> trajectory`` (columns and parameters with a leading
+        design axis) and ``summarize_batch(trajectory) -> dict`` of arrays over the designs. Design ``i`` of
+        their results must equal ``postprocess`` / ``summarize`` of design ``i`` alone.
     """
 
     plant: AbstractPlant
@@ -46,3 +51,5 @@ class System:
     overview: tuple[str, ...] = ()
     summarize: Callable[[Trajectory], dict] | None = None
     postprocess: Callable[[Trajectory], Trajectory] | None = None
+    postprocess_batch: Callable[[Trajectory, object], Trajectory] | None = None
+    summarize_batch: Callable[[Trajectory], dict] | None = None

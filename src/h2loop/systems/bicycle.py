@@ -66,7 +66,9 @@ def build(params) -> System:
     ctrl = PasPI(controller_values(params), sample_time=params["controller.sample_time"],
                  speed_control=bool(params["controller.speed_control"]))
     return System(plant, (ctrl,), {"grade": Constant(0.0)}, overview=OVERVIEW, summarize=summarize,
-                  postprocess=lambda traj: with_outputs(traj, plant))
+                  postprocess=lambda traj: with_outputs(traj, plant),
+                  postprocess_batch=lambda traj, pp: with_outputs(traj, plant, pp),
+                  summarize_batch=lambda traj: metrics(traj.columns))
 
 
 def with_outputs(traj: Trajectory, plant: Bicycle, params=None) -> Trajectory:
