@@ -8,6 +8,9 @@ Workloads (reference specification, section 2):
 - the 1000-design sweep, a 40 × 25 grid k = 10 + 30 a/39, P_fuel = 1 + 2.5 b/24, flat road, no PI, 120 s
   each, one vmapped batch logging every second (x, E_fc and n_H2 exact at 120 s; the window mean of P_fc
   over [110, 120) s from ``ΔE_fc / 10 s``); target 16 s;
+- the same grid as a user runs it, ``h2loop sweep sweeps/hung2020_cells_pressure.toml`` (in process:
+  ``run_sweep``, chunks of 125 on two threads, every 10 ms tick logged for the maxima, five metrics per
+  design written to Parquet), wall time including compilation (``--no-sweep-file`` skips it);
 - baseline in the same process: scipy ``solve_ivp`` (RK45, rtol 1e-8, atol 1e-10) restarted on every 10 ms
   interval with d and G held, on the same equations written here in plain numpy (with the same controller
   in Python), for the single scenario.
@@ -163,6 +166,19 @@ def main(argv=None):
             np.testing.assert_allclose(e2, e, rtol=1e-12)
             recs.append(record("bicycle: 1000-design sweep (40 x 25), 120 s", "h2loop batch, 2 threads x 500",
                                best_t, first_t - best_t, designs=1000))
+    if "--no-sweep" not in argv and "--no-sweep-file" not in argv:
+        import tempfile
+        from pathlib import Path
+
+        from h2loop.sweep import load_sweep, run_sweep
+
+        spec = load_sweep(Path(__file__).resolve().parents[1] / "sweeps" / "hung2020_cells_pressure.toml")
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            rep = run_sweep(spec, Path(tmp) / "out", progress=False)
+            wall = time.perf_counter() - t0
+        recs.append(record("bicycle: 1000-design sweep (40 x 25), 120 s", "h2loop sweep (file, incl. compile)",
+                           wall, designs=rep.computed, failed=rep.failed))
     print_table(recs)
     r0 = recs[0]
     print(f"single scenario: {1e3 * r0['wall_s']:.1f} ms after compile (target 45 ms), compile "
@@ -171,8 +187,11 @@ def main(argv=None):
         if r["implementation"].startswith("scipy"):
             print(f"scipy baseline: {r['wall_s']:.2f} s = {r['wall_s'] / r0['wall_s']:.0f}x the h2loop run; "
                   f"final distance differs by {r['rel_distance_vs_rk4']:.1e} relative")
+        elif r["compile_s"] is None:
+            print(f"sweep as a user runs it ({r['implementation']}): {r['wall_s']:.2f} s")
         else:
-            print(f"sweep: {r['wall_s']:.2f} s after compile (target 16 s), compile {r['compile_s']:.2f} s")
+            print(f"sweep ({r['implementation']}): {r['wall_s']:.2f} s after compile (target 16 s), compile "
+                  f"{r['compile_s']:.2f} s")
     return recs
 
 
