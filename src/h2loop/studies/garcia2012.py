@@ -15,6 +15,7 @@ optimisation budget.
 from __future__ import annotations
 
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +44,13 @@ OPS = {
     "OP3 (T_in +10 %)": "T_in",
     "OP4 (T_F2 +10 %)": "T_F2",
 }
+
+
+def _each(fn, structures) -> dict:
+    """``{s: fn(s)}`` for the structures, two at a time on two threads (JAX releases the GIL while compiled
+    code runs; the structures are independent, so the numbers do not depend on the order)."""
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(zip(structures, pool.map(fn, structures), strict=True))
 
 
 def _scenario(s, quick):
@@ -130,7 +138,7 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
         tuned[s] = (pick[0].kp, pick[0].ki, pick[1].kp, pick[1].ki)
 
     say("optimisation tuner (ISE + λ·effort, Nelder-Mead from SIMC)")
-    res["optimised"] = {s: opt.optimise(ctx, s, tuned[s], 15 if quick else 20) for s in todo}
+    res["optimised"] = _each(lambda s: opt.optimise(ctx, s, tuned[s], 15 if quick else 20), todo)
 
     say("reachability of the published targets")
     res["reach"] = {}
@@ -143,28 +151,31 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
         }
 
     say("closed loops: published and tuned gains, disturbances")
-    traj, res["closed"], res["disturbance"] = {}, {}, {}
-    for s in todo:
+
+    def closed_loops(s):
         sc = _scenario(s, quick)
         say(f"structure {s}")
-        traj[s] = {}
+        kept, closed, wall = {}, {}, 0.0
         gains = (("Table 3", ref.gains(ps, s)), ("h2loop SIMC", tuned[s]), ("h2loop optimised",
                  res["optimised"][s]["gains"]))
         for label, g in gains:
             t_run = time.perf_counter()
             tr = runs.closed_loop(ctx, s, g, sc["duration"], _refs(sc))
             if label != "h2loop optimised":  # the figures keep the published and SIMC runs
-                traj[s][label] = tr
-            res["closed"].setdefault(s, {})[label] = {"gains": list(map(float, g))} | _setpoint_metrics(
-                ctx, tr, s, sc
-            )
-            if label == "h2loop optimised":
-                res["optimised"][s]["setpoint test"] = res["closed"][s][label]
-                res["optimised"][s]["wall [s]"] += time.perf_counter() - t_run
+                kept[label] = tr
+            else:
+                wall = time.perf_counter() - t_run
+            closed[label] = {"gains": list(map(float, g))} | _setpoint_metrics(ctx, tr, s, sc)
         times = [sc["duration"] * (0.1 + 0.2 * k) for k in range(4)]
         dist = {n: (tk, 1.0, 1.02) for n, tk in zip(NON_MANIPULATED[s], times, strict=True)}
         tr = runs.closed_loop(ctx, s, tuned[s], sc["duration"], dist=dist)
-        res["disturbance"][s] = _disturbance_metrics(ctx, tr, s, times, sc["duration"])
+        return kept, closed, _disturbance_metrics(ctx, tr, s, times, sc["duration"]), wall
+
+    traj, res["closed"], res["disturbance"] = {}, {}, {}
+    for s, (kept, closed, dist_metrics, wall) in _each(closed_loops, todo).items():
+        traj[s], res["closed"][s], res["disturbance"][s] = kept, closed, dist_metrics
+        res["optimised"][s]["setpoint test"] = closed["h2loop optimised"]
+        res["optimised"][s]["wall [s]"] += wall
 
     res["optimisation wall time [s]"] = sum(v["wall [s]"] for v in res["optimised"].values())
 
