@@ -57,15 +57,22 @@ def test_cos_of_non_finite_is_nan():
     assert np.all(np.isnan(got))
 
 
+def _primitives(fn, x):
+    # a fresh function each time: JAX caches traces by function and shapes, not by the vector_math context
+    return {e.primitive.name for e in jax.make_jaxpr(lambda y: fn(y))(x).jaxpr.eqns}
+
+
 def test_outside_vector_math_they_are_jax_own():
     x = jnp.linspace(0.1, 30.0, 101)
     np.testing.assert_array_equal(fastmath.log(x), jnp.log(x))
     np.testing.assert_array_equal(fastmath.cos(x), jnp.cos(x))
+    assert "cos" in _primitives(fastmath.cos, x) and "log" in _primitives(fastmath.log, x)
     with fastmath.vector_math():
-        with fastmath.vector_math(False):
-            np.testing.assert_array_equal(fastmath.log(x), jnp.log(x))
-        assert not np.array_equal(np.asarray(jax.jit(fastmath.cos)(x + 0.0)), np.zeros(101))
-    np.testing.assert_array_equal(fastmath.cos(x), jnp.cos(x))
+        assert "cos" not in _primitives(fastmath.cos, x)  # the vector form: arithmetic only
+        with fastmath.vector_math(False):  # nested contexts restore the outer setting
+            assert "log" in _primitives(fastmath.log, x)
+        assert "cos" not in _primitives(fastmath.cos, x)
+    assert "cos" in _primitives(fastmath.cos, x)
 
 
 def test_gradients_match_the_derivatives():

@@ -52,7 +52,9 @@ def vector_math(enabled: bool = True):
     """Within this context (while tracing), :func:`log` and :func:`cos` take their vectorisable form.
 
     Outside it they are ``jnp.log`` and ``jnp.cos``: for a single run, whose kernels are scalar, the C library
-    is faster. The engine enters it when it traces a batch of designs.
+    is faster. The engine enters it when it traces a batch of designs (its compiled loops are keyed on the
+    plan, which says so). The form is chosen at tracing time: a function compiled with ``jax.jit`` keeps the
+    form of its first trace for later calls with the same shapes (both agree to 3 ulp).
     """
     token = _VECTOR.set(bool(enabled))
     try:

@@ -71,36 +71,36 @@ def split(fun, inv, var):
         if not _is_var(v) or v in varying or v in seen:
             continue
         seen.add(v)
-        small = v not in consts and (jnp.issubdtype(v.aval.dtype, jnp.floating) and
+        packable = v not in consts and (jnp.issubdtype(v.aval.dtype, jnp.floating) and
                                      jnp.finfo(v.aval.dtype).bits <= jnp.finfo(dtype).bits
                                      or jnp.issubdtype(v.aval.dtype, jnp.bool_)
                                      or jnp.issubdtype(v.aval.dtype, jnp.integer)
                                      and jnp.iinfo(v.aval.dtype).bits <= 32)
-        (packed if small else direct).append(v)
+        (packed if packable else direct).append(v)
     layout, offset = [], 0
     for v in packed:
         size = int(np.prod(v.aval.shape, dtype=int))
         layout.append((v, offset, size))
         offset += size
-    n_direct_consts = [v for v in direct if v in consts]
-    n_direct_other = [v for v in direct if v not in consts]
+    direct_consts = [v for v in direct if v in consts]
+    direct_other = [v for v in direct if v not in consts]
 
     def pre(inv_):
         env = dict(consts)
         env.update(zip(jaxpr.invars[:n_inv], jax.tree_util.tree_leaves(inv_), strict=True))
-        values = _eval(inv_eqns, env, packed + n_direct_other) if inv_eqns else \
-            [env[v] for v in packed + n_direct_other]
+        values = _eval(inv_eqns, env, packed + direct_other) if inv_eqns else \
+            [env[v] for v in packed + direct_other]
         flat = [jnp.ravel(jnp.asarray(a).astype(dtype)) for a in values[:len(packed)]]
         c = jnp.concatenate(flat) if flat else jnp.zeros((0,), dtype)
-        return (c, *values[len(packed):]) if n_direct_other else c
+        return (c, *values[len(packed):]) if direct_other else c
 
     def post(c, var_):
-        if n_direct_other:
+        if direct_other:
             c, *others = c
         else:
             others = []
-        env = {v: consts[v] for v in n_direct_consts}
-        env.update(zip(n_direct_other, others, strict=True))
+        env = {v: consts[v] for v in direct_consts}
+        env.update(zip(direct_other, others, strict=True))
         for v, o, s in layout:
             env[v] = jnp.reshape(c[o:o + s], v.aval.shape).astype(v.aval.dtype)
         env.update(zip(jaxpr.invars[n_inv:], jax.tree_util.tree_leaves(var_), strict=True))
