@@ -1,9 +1,9 @@
 """Options h2loop passes to XLA when it compiles a simulation (``jax.jit(..., compiler_options=...)``).
 
 ``xla_cpu_use_fusion_emitters = False`` selects XLA's classic CPU kernel emitter for the engine's loops. Their
-kernels are small scalar computations run thousands of times, and with the classic emitter they compile in
-about half the time and run as fast or faster (the 120 s bicycle scenario, ``python -m benchmarks.bench_bicycle``:
-compile 0.8 s instead of 1.8 s, run 40 ms instead of 50-60 ms). Other backends ignore the option.
+kernels are small computations run thousands of times; with the classic emitter they compile in about half the
+time and run faster (the bicycle's RK4 loop, ``python -m benchmarks.bench_rhs``: the newer emitter takes 1.1×
+as long for a single run, 1.7× for a batch of 1000 designs). Other backends ignore the option.
 """
 
 from __future__ import annotations

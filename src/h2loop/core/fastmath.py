@@ -5,9 +5,10 @@ XLA's CPU backend evaluates float64 ``log`` and ``cos`` by calling the C library
 engine enters it while it traces a batch) these functions use only additions, multiplications, one division,
 comparisons and exponent bit manipulation, which XLA compiles to vector code, and agree with the C library to
 within 3 units in the last place (tests/test_fastmath.py checks them against numpy over many decades of
-arguments). The 1000-design bicycle sweep: 161 → 111 ns per design-step. Outside it they are ``jnp.log`` and
-``jnp.cos``: a single run's kernels are scalar, and there the C library is faster. No library offers float64
-versions that XLA vectorises, hence these.
+arguments). The bicycle's RK4 loop over 1000 designs: 128 → 85 ns per design-step (``python -m
+benchmarks.bench_rhs``). Outside it they are ``jnp.log`` and ``jnp.cos``: a single run's kernels are
+scalar, and there the C library is faster. No library offers float64 versions that XLA vectorises, hence
+these.
 
 - :func:`log`: ``x = 2^e m`` with ``m ∈ (√½, √2]`` (from the bits of ``x``), ``log m = 2 atanh(s)``,
   ``s = (m − 1)/(m + 1)``, by its series to ``s²¹`` (``|s| ≤ 0.172``: truncation below 3e-17 relative),

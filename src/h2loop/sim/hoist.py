@@ -8,7 +8,8 @@ operations on the same numbers, only in another place).
 
 Performance note (XLA on CPU): XLA hoists loop invariants by itself, but leaves each hoisted value in its own
 buffer, and a loop-body kernel reading thirty such scalars costs the thunk executor several times more per
-call than one reading a single vector (the 120 s bicycle scenario: the RK4 loop 52 → 33 ms).
+call than one reading a single vector (the bicycle's 120 s RK4 loop: 58 → 36 ms, ``python -m
+benchmarks.bench_rhs``).
 """
 
 from __future__ import annotations
