@@ -72,13 +72,7 @@ def lqr(A, B, Q, R, N=None):
         Eigenvalues of ``A - BK``.
     """
     A, B, Q, R, N = _mats(A, B, Q, R, N)
-    try:
-        import scipy.linalg  # imported on use: it costs 0.7 s at start-up
-
-        S = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N)
-    except (np.linalg.LinAlgError, ValueError) as e:
-        raise ParameterError("(A, B, Q)", "no stabilising solution", "a stabilisable (A, B) and detectable "
-                             "(Q, A)", str(e)) from None
+    S = _riccati("solve_continuous_are", A, B, Q, R, N)
     K = np.linalg.solve(R, B.T @ S + N.T)
     return K, S, np.linalg.eigvals(A - B @ K)
 
@@ -87,15 +81,20 @@ def dlqr(A, B, Q, R, N=None):
     """Discrete-time LQR: ``(K, S, E)`` as python-control's ``dlqr`` returns them (parameters as :func:`lqr`,
     for ``x_{k+1} = A x_k + B u_k``)."""
     A, B, Q, R, N = _mats(A, B, Q, R, N)
-    try:
-        import scipy.linalg
+    S = _riccati("solve_discrete_are", A, B, Q, R, N)
+    K = np.linalg.solve(B.T @ S @ B + R, B.T @ S @ A + N.T)
+    return K, S, np.linalg.eigvals(A - B @ K)
 
-        S = scipy.linalg.solve_discrete_are(A, B, Q, R, s=N)
+
+def _riccati(solver: str, A, B, Q, R, N):
+    """The stabilising Riccati solution by ``scipy.linalg.<solver>``, or a ParameterError saying why not."""
+    import scipy.linalg  # imported on use: it costs 0.7 s at start-up
+
+    try:
+        return getattr(scipy.linalg, solver)(A, B, Q, R, s=N)
     except (np.linalg.LinAlgError, ValueError) as e:
         raise ParameterError("(A, B, Q)", "no stabilising solution", "a stabilisable (A, B) and detectable "
                              "(Q, A)", str(e)) from None
-    K = np.linalg.solve(B.T @ S @ B + R, B.T @ S @ A + N.T)
-    return K, S, np.linalg.eigvals(A - B @ K)
 
 
 def tracking_gain(A, B, C, K, discrete=True):

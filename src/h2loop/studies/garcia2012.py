@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import params as registry
 from ..analysis import condition_number, finite_difference_gains, mri, rank_pairings, rga
 from ..io.atomic import write_text
 from ..io.results import write_json
@@ -31,6 +30,7 @@ from . import garcia2012_runs as runs
 from .comparison import load_published, markdown_table, write_comparison
 from .garcia2012_markdown import report_text
 from .garcia2012_report import claims, rows
+from .start import begin
 
 __all__ = ["reproduce", "STUDY"]
 
@@ -92,10 +92,7 @@ def _disturbance_metrics(ctx, tr, s, times, duration):
 def reproduce(out_dir, quick=False, progress=None) -> dict:
     """Run the study; write comparison.csv, report.md, figures and summary.json; return a summary."""
     t_start = time.perf_counter()
-    say = progress or (lambda s: None)
-    out = Path(out_dir) / STUDY
-    out.mkdir(parents=True, exist_ok=True)
-    ps = registry.load(STUDY)
+    out, ps, say = begin(out_dir, STUDY, progress)
     ctx = runs.context(ps)
     res = {"quick": quick, "y0": ctx.y0.tolist(), "u0": ctx.u0.tolist()}
 

@@ -32,6 +32,7 @@ from . import hung2020_consistency as consistency
 from . import hung2020_figures as figs
 from .comparison import load_published, markdown_table, write_comparison
 from .hung2020_rows import comparison_rows, reference_rows
+from .start import begin
 
 __all__ = ["reproduce", "Setup", "FULL", "QUICK", "run_all"]
 
@@ -124,18 +125,13 @@ def _figures(runs, ps, d: Path) -> list[Path]:
     paths = []
     tr, lab, _ = runs["rider"]
     paths.append(figs.fig_rider_mass(tr, lab, d / "fig03_rider_mass.png"))
-    tr, lab, _ = runs["cells"]
-    paths.append(figs.fig_time_series(tr, "stack power [W]", lab, d / "fig04_cells_power.png",
-                                      "Fig. 4: stack power, number of cells", "stack power [W]"))
-    paths.append(figs.fig_time_series(tr, "propulsion force [N]", lab, d / "fig05_cells_force.png",
-                                      "Fig. 5: propulsion force, number of cells", "propulsion force [N]"))
-    paths.append(figs.fig_motion(tr, lab, d / "fig06_cells_motion.png", "Fig. 6: number of cells"))
-    tr, lab, _ = runs["pressure"]
-    paths.append(figs.fig_time_series(tr, "stack power [W]", lab, d / "fig07_pressure_power.png",
-                                      "Fig. 7: stack power, hydrogen pressure", "stack power [W]"))
-    paths.append(figs.fig_time_series(tr, "propulsion force [N]", lab, d / "fig08_pressure_force.png",
-                                      "Fig. 8: propulsion force, hydrogen pressure", "propulsion force [N]"))
-    paths.append(figs.fig_motion(tr, lab, d / "fig09_pressure_motion.png", "Fig. 9: hydrogen pressure"))
+    for family, first, what in (("cells", 4, "number of cells"), ("pressure", 7, "hydrogen pressure")):
+        tr, lab, _ = runs[family]  # Figs. 4-6 and 7-9: stack power, propulsion force, distance and velocity
+        for k, (col, name) in enumerate((("stack power [W]", "power"), ("propulsion force [N]", "force"))):
+            paths.append(figs.fig_time_series(tr, col, lab, d / f"fig{first + k:02d}_{family}_{name}.png",
+                                              f"Fig. {first + k}: {col.split(' [')[0]}, {what}", col))
+        paths.append(figs.fig_motion(tr, lab, d / f"fig{first + 2:02d}_{family}_motion.png",
+                                     f"Fig. {first + 2}: {what}"))
     tr, lab, _ = runs["slope"]
     paths.append(figs.fig_slope(tr, lab, d / "fig10_slope.png"))
     sp = {k.split(".")[-1]: v for k, v in ps.values("plant.stack.").items()}
@@ -152,12 +148,9 @@ def reproduce(out_dir, quick: bool = False, progress=None) -> dict:
     """
     t0 = time.perf_counter()
     setup = QUICK if quick else FULL
-    d = Path(out_dir) / STUDY
-    d.mkdir(parents=True, exist_ok=True)
-    ps = param_registry.load(STUDY)
+    d, ps, say = begin(out_dir, STUDY, progress)
     pub = load_published(STUDY)
-    runs = run_all(setup, progress)
-    say = progress or (lambda step: None)
+    runs = run_all(setup, say)
     say("comparison, figures and report")
     rows = comparison_rows(runs, pub, ps, setup)
     comp = write_comparison(d / "comparison.csv", rows)

@@ -13,11 +13,9 @@ at 25, 35 and 45 s; the speed variation switches at 20 and 40 s. Energy is the p
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
 import numpy as np
 
-from .. import params as registry
 from ..analysis.metrics import iae, ise, itae, step_info
 from ..controllers.lqr import lqr
 from ..core.scenario import Scenario, SolverOptions
@@ -30,6 +28,7 @@ from ..systems.conveyor import REFERENCE, build
 from . import maghfiroh2020_pareto as pareto
 from .comparison import Row, load_published, markdown_table, write_comparison
 from .maghfiroh2020_report import figure_profiles, report_text
+from .start import begin
 
 STUDY = "maghfiroh2020"
 KINDS = ("pid", "fuzzy_pid", "lqr")
@@ -108,10 +107,7 @@ def _rows(res, pub, lqr_info):
 def reproduce(out_dir, quick=False, progress=None) -> dict:
     """Run the study; write comparison.csv, report.md, figures; return rows, figures and wall time."""
     t_start = time.perf_counter()
-    say = progress or (lambda s: None)
-    out = Path(out_dir) / STUDY
-    out.mkdir(parents=True, exist_ok=True)
-    ps = registry.load(STUDY)
+    out, ps, say = begin(out_dir, STUDY, progress)
     systems = {k: build(ps.with_overrides({"controller.type": k})) for k in KINDS}
     trajs, res = {}, {}
     for test in TESTS:
