@@ -10,8 +10,10 @@ import pytest
 from h2loop import params, sim
 from h2loop.controllers.pas_pi import PasPI
 from h2loop.core import AbstractPlant, ParameterError, Scenario, SolverOptions, Variable
+from h2loop.core.composite import Composite
+from h2loop.core.declare import make
 from h2loop.models import dc_motor
-from h2loop.models.bicycle import Bicycle, nest_values
+from h2loop.models.ebike import ebike
 from h2loop.systems import bicycle as bike_system
 
 RK4 = SolverOptions("rk4", 1e-3)
@@ -104,7 +106,7 @@ class _Ledger(AbstractPlant):
     """Test-only wrapper: the bicycle plus integrators of the power terms of the spec's energy balance and
     of the current removed by the post-step clamp."""
 
-    inner: Bicycle
+    inner: Composite
     params: dict
     states: tuple = eqx.field(static=True)
     inputs: tuple = eqx.field(static=True)
@@ -117,18 +119,19 @@ class _Ledger(AbstractPlant):
         self.inputs, self.outputs = inner.inputs, inner.outputs
 
     def f(self, t, x, u, p):
-        q = self.inner.terms(t, x[:6], u, p)
-        power = jnp.stack([p["motor"]["resistance"] * x[2] ** 2,
-                           p["motor"]["viscous_friction"] * q["omega"] ** 2,
-                           (q["wind force"] + q["rolling force"]) * x[1], q["slope force"] * x[1],
-                           q["rider torque"] * q["omega"], 0.0])
+        q = self.inner.named_outputs(t, x[:6], u, p)
+        omega = q["wheel speed [rad/s]"]
+        power = jnp.stack([p["motor"]["resistance"] * x[3] ** 2,
+                           p["motor"]["viscous_friction"] * omega ** 2,
+                           (q["wind force [N]"] + q["rolling force [N]"]) * x[1], q["slope force [N]"] * x[1],
+                           q["rider torque [N m]"] * omega, 0.0])
         return jnp.concatenate([self.inner.f(t, x[:6], u, p), power])
 
     def g(self, t, x, u, p):
         return self.inner.g(t, x[:6], u, p)
 
     def constrain(self, x, p):
-        return self.inner.constrain(x, p).at[11].add(jnp.maximum(-x[2], 0.0))
+        return x.at[:6].set(self.inner.constrain(x[:6], p)).at[11].add(jnp.maximum(-x[3], 0.0))
 
 
 def test_energy_balance_of_a_run(runs):
@@ -141,8 +144,9 @@ def test_energy_balance_of_a_run(runs):
     p = s.plant.params
     assert np.max(tr["clamped [J]"]) == 0.0  # the one-quadrant projection never acted
     e_fc, v, i_a = tr["stack energy [J]"][-1], tr["speed [m/s]"][-1], tr["armature current [A]"][-1]
-    m = p["bike"]["mass"] + p["rider"]["mass"]
-    m_eff = m + p["motor"]["inertia"] / p["bike"]["wheel_radius"] ** 2
+    b = p["bike"]
+    m = b["bike"]["mass"] + b["rider"]["mass"]
+    m_eff = m + p["motor"]["inertia"] / b["bike"]["wheel_radius"] ** 2
     rhs = ((1 - p["converter"]["efficiency"]) * e_fc + tr["copper loss [J]"][-1]
            + 0.5 * p["motor"]["inductance"] * i_a ** 2 + tr["friction loss [J]"][-1]
            + tr["resistance work [J]"][-1] + tr["slope work [J]"][-1] + 0.5 * m_eff * v ** 2
@@ -150,7 +154,7 @@ def test_energy_balance_of_a_run(runs):
     assert rhs == pytest.approx(e_fc, rel=1e-6)
     assert abs(rhs - e_fc) / e_fc < 1e-9
     x = tr["distance [m]"]
-    w_s = m * p["constants"]["gravity"] * (0.017 * (x[8000] - x[4000]) + 0.026 * (x[-1] - x[8000]))
+    w_s = m * b["constants"]["gravity"] * (0.017 * (x[8000] - x[4000]) + 0.026 * (x[-1] - x[8000]))
     assert tr["slope work [J]"][-1] == pytest.approx(w_s, rel=1e-9)
     np.testing.assert_allclose(tr["stack energy [J]"], runs["slope_pi"]["stack energy [J]"], rtol=1e-13)
 
@@ -160,12 +164,7 @@ def design_batch():
     """The spec's table points: k = 10, 20, 30, 40 at 1.5 bar, 1.0 / 3.5 bar at k = 40 (one vmapped run)."""
     s = _system()
     designs = [(10, 1.5), (20, 1.5), (30, 1.5), (40, 1.5), (40, 1.0), (40, 3.5)]
-    pps = []
-    for k, pf in designs:
-        pp = {g: dict(v) for g, v in s.plant.params.items()}
-        pp["stack"].update(cells=float(k), fuel_pressure=pf)
-        pps.append(pp)
-    pp = sim.stack(pps)
+    pp = sim.stack([s.values_for({"plant.stack.cells": k, "plant.stack.fuel_pressure": pf})[0] for k, pf in designs])
     tr = sim.batch(s.plant, s.controllers, _scenario(s.signals["grade"]), plant_params=pp)
     return bike_system.with_outputs(tr, s.plant, pp)
 
@@ -211,7 +210,7 @@ def test_one_quadrant_rule():
 def test_outputs_after_the_run_equal_outputs_in_the_engine(runs):
     """Oracle: the same plant logging every output inside the engine (g at t_n+ with the held inputs)."""
     s = _system()
-    full = Bicycle(s.plant.params)
+    full = ebike(params.load("hung2020"), logged=None)
     tr = sim.simulate(full, s.controllers, _scenario(bike_system.slope_staircase(), duration=20.0))
     lean = runs["slope"]
     for label in ("stack power [W]", "propulsion force [N]", "hydrogen flow [SLPM]", "air flow [lpm]",
@@ -232,24 +231,19 @@ def test_adaptive_integrator_agrees(runs):
 
 def test_bad_parameters_are_rejected():
     """Oracle: the validity rules of the models (ParameterError naming the key and the range)."""
-    values = nest_values(params.load("hung2020").values("plant."))
-    bad = {g: dict(v) for g, v in values.items()}
-    bad["motor"]["inductance"] = 0.0
+    values = params.load("hung2020").values()
     with pytest.raises(ParameterError, match=r"plant\.motor\.inductance"):
-        Bicycle(bad)
-    bad = {g: dict(v) for g, v in values.items()}
-    bad["stack"]["fuel_pressure"] = -1.0
+        ebike({**values, "plant.motor.inductance": 0.0})
     with pytest.raises(ParameterError, match=r"plant\.stack\.fuel_pressure"):
-        Bicycle(bad)
-    cp = bike_system.controller_values(params.load("hung2020"))
-    with pytest.raises(ParameterError, match=r"controller\.filter_time"):
-        PasPI({**cp, "filter_time": 0.0})
+        ebike({**values, "plant.stack.fuel_pressure": -1.0})
+    with pytest.raises(ParameterError, match=r"controller\.pas\.filter_time"):
+        make(PasPI, {**values, "controller.pas.filter_time": 0.0}, "controller")
 
 
 def test_rhs_is_differentiable():
     """Oracle: central finite differences of the right-hand side (jit/grad-ability of the model)."""
     s = _system()
-    x = jnp.array([10.0, 8.0, 12.0, 0.3, 100.0, 0.01])
+    x = jnp.array([10.0, 8.0, 0.3, 12.0, 100.0, 0.01])  # (x, v, θ, i_a, E, n_H2)
     u = jnp.array([0.9, 0.017])
     p = jax.tree_util.tree_map(jnp.asarray, s.plant.params)
     jac = jax.jacfwd(lambda z: s.plant.f(0.0, z, u, p))(x)

@@ -20,7 +20,7 @@ else:
 _EXPORTS = {
     "AbstractController": "core", "AbstractPlant": "core", "H2loopError": "core", "ParameterError": "core",
     "ParameterSet": "core", "Scenario": "core", "SolverOptions": "core", "Trajectory": "core",
-    "Variable": "core", "batch": "sim", "simulate": "sim",
+    "Variable": "core", "batch": "sim", "simulate": "sim", "connect": "core", "Param": "core",
 }
 __all__ = sorted(_EXPORTS)
 

@@ -24,14 +24,26 @@ import equinox as eqx
 import jax.numpy as jnp
 
 from ..core.controller import AbstractController
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
 
-__all__ = ["PasPI", "PAS_PI_KEYS"]
+__all__ = ["PasPI", "PAS_PI_KEYS", "PAS_PI_PARAMETERS"]
 
-PAS_PI_KEYS = ("filter_time", "full_assist_torque", "current_limit", "nominal_ratio", "kp", "ki", "u_max",
-               "speed_reference", "back_emf_constant", "resistance", "wheel_radius", "crank_length",
-               "pedal_force")
+PAS_PI_PARAMETERS = (
+    Param("pas.filter_time", "s", path=("filter_time",)), Param("pas.full_assist_torque", "N m",
+                                                                 path=("full_assist_torque",)),
+    Param("current_limit", "A"), Param("nominal_ratio", "-"), Param("kp", "s/m"), Param("ki", "1/m"),
+    Param("u_max", "-"), Param("speed_reference", "m/s"), Param("speed_control", "-"),
+    Param("back_emf_constant", "V s/rad", key="plant.motor.back_emf_constant"),
+    Param("resistance", "Ohm", key="plant.motor.resistance"),
+    Param("wheel_radius", "m", key="plant.bike.wheel_radius"),
+    Param("crank_length", "m", key="plant.bike.crank_length"),
+    Param("pedal_force", "N", key="plant.rider.pedal_force"),
+)
+"""What the controller reads under ``controller.``: its own numbers and, by their own keys, the plant constants
+of its current limit and torque sensor (one key, one value: nothing is copied)."""
+PAS_PI_KEYS = tuple(p.where[-1] for p in PAS_PI_PARAMETERS if p.name != "speed_control")
 _POSITIVE = ("filter_time", "full_assist_torque", "back_emf_constant", "resistance", "wheel_radius")
 
 
@@ -41,15 +53,17 @@ class PasPI(AbstractController):
     Parameters
     ----------
     params : mapping
-        The numbers of :data:`PAS_PI_KEYS`: ``filter_time`` τ_f [s], ``full_assist_torque`` τ_on [N·m],
+        As bound from :data:`PAS_PI_PARAMETERS`: the numbers of :data:`PAS_PI_KEYS`, ``filter_time`` τ_f [s],
+        ``full_assist_torque`` τ_on [N·m],
         ``current_limit`` I_max [A], ``nominal_ratio`` d_0 [-], ``kp`` [s/m], ``ki`` [1/m], ``u_max`` [-],
         ``speed_reference`` v_ref [m/s], and the plant's ``back_emf_constant`` K_b [V·s/rad],
         ``resistance`` R_a [Ω], ``wheel_radius`` R_w [m], ``crank_length`` L_c [m], ``pedal_force`` F_h [N].
     sample_time : float
         T_s [s] (0.01 in the reference).
-    speed_control : bool
+    speed_control : bool, optional
         Whether the PI loop sets the demand (else ``u = d_0``); kept in ``params`` as 1.0 / 0.0 so that runs
-        with and without control can share one compiled loop (and one vmapped batch).
+        with and without control can share one compiled loop (and one vmapped batch). Default: the value of
+        ``params["speed_control"]``, else off.
     output : str
         Name of the written plant input (default ``"converter ratio"``).
     """
@@ -58,16 +72,21 @@ class PasPI(AbstractController):
     sample_time: float = eqx.field(static=True)
     outputs: tuple = eqx.field(static=True)
 
-    def __init__(self, params, sample_time: float = 0.01, speed_control: bool = False,
+    parameters = PAS_PI_PARAMETERS
+
+    def __init__(self, params, sample_time: float = 0.01, speed_control: bool | None = None,
                  output: str = "converter ratio"):
+        if speed_control is None:
+            speed_control = bool(params.get("speed_control", 0.0))
         missing = [k for k in PAS_PI_KEYS if k not in params]
         if missing:
             raise ParameterError("controller", sorted(params), f"a mapping with keys {list(PAS_PI_KEYS)} "
                                  f"(missing {missing})")
         vals = {k: float(params[k]) for k in PAS_PI_KEYS}
+        keys = {q.where[-1]: q.full_key("controller") for q in PAS_PI_PARAMETERS}
         for k, v in vals.items():
             if not math.isfinite(v) or (v <= 0 if k in _POSITIVE else v < 0):
-                raise ParameterError(f"controller.{k}", v, "(0, inf)" if k in _POSITIVE else "[0, inf)")
+                raise ParameterError(keys[k], v, "(0, inf)" if k in _POSITIVE else "[0, inf)")
         if not (isinstance(sample_time, int | float) and 0 < sample_time < float("inf")):
             raise ParameterError("controller.sample_time", sample_time, "(0, inf) s")
         if not isinstance(speed_control, bool):

@@ -3,8 +3,12 @@
 No physics lives here and nothing else of h2loop is imported.
 """
 
+from .composite import Composite as Composite
+from .composite import connect as connect
 from .controller import AbstractController as AbstractController
 from .controller import read as read
+from .declare import Binding as Binding
+from .declare import Param as Param
 from .errors import H2loopError as H2loopError
 from .errors import ParameterError as ParameterError
 from .errors import ScenarioError as ScenarioError

@@ -44,6 +44,19 @@ class AbstractPlant(eqx.Module):
         """The state the scenario starts from unless it names another. Default: zeros."""
         return jnp.zeros((len(self.states),))
 
+    def evaluate_outputs(self, t, x, u, p, xp=jnp):
+        """:meth:`g` in array namespace ``xp``: ``numpy`` evaluates logged samples (arrays of samples in every
+        ``x[i]``, ``u[i]``) without compiling. Default: :meth:`g` (JAX). A component whose equations are
+        written for any namespace overrides this and lets :meth:`g` call it with ``jax.numpy``."""
+        return self.g(t, x, u, p)
+
+    def feedthrough(self) -> dict | None:
+        """Which inputs each output reads: ``{output name: (input names)}``; ``None`` (default) means every
+        output may read every input. :func:`~h2loop.core.connect` uses it to order the evaluation of outputs
+        and to tell a real algebraic loop from a false one; an output missing from the mapping reads no
+        input."""
+        return None
+
     def constrain(self, x, p):
         """Projection applied after every fixed step (e.g. a diode keeping a current >= 0). Default: none."""
         return x

@@ -3,6 +3,7 @@
 Imports :mod:`h2loop.core` only, never a concrete model.
 """
 
+from .outputs import output_columns as output_columns
 from .simulate import batch as batch
 from .simulate import simulate as simulate
 from .simulate import stack as stack

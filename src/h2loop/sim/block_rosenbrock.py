@@ -110,9 +110,10 @@ class BlockPattern:
 def block_pattern(plant, n: int) -> BlockPattern:
     """The plant's :class:`BlockPattern`, or one dense block when it declares none."""
     bs = getattr(plant, "block_structure", None)
-    if bs is None:
+    structure = bs() if bs is not None else None
+    if structure is None:
         return BlockPattern((n,), (-1,))
-    sizes, far = bs()
+    sizes, far = structure
     if sum(sizes) != n:
         raise ParameterError("block_structure sizes", f"sum {sum(sizes)}", f"the plant's {n} states")
     return BlockPattern(sizes, far)

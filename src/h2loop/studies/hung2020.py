@@ -69,13 +69,14 @@ FULL = Setup(120.0, (40.0, 80.0), (10.0, 20.0, 30.0, 40.0), (1.0, 1.5, 2.0, 2.5,
 QUICK = Setup(20.0, (8.0, 14.0), (10.0, 40.0), (1.0, 3.5), (55.0, 95.0))
 
 
-def _plant_variants(plant, changes):
+def _variants(system, ps, designs, tree=0):
+    """The stacked pytree (plant: ``tree=0``; the controller: 1) of ``designs`` (key → value), each validated
+    against the parameter set's ranges and applied through the system's binding."""
     out = []
-    for ch in changes:
-        pp = {g: dict(v) for g, v in plant.params.items()}
-        for (group, key), value in ch.items():
-            pp[group][key] = float(value)
-        out.append(pp)
+    for d in designs:
+        ps.with_overrides(d)  # range checks
+        pp, cps = system.values_for(d)
+        out.append(pp if tree == 0 else cps[0])
     return sim.stack(out)
 
 
@@ -99,23 +100,22 @@ def run_all(setup: Setup, progress=None) -> dict:
     m0, f0 = ps["plant.rider.mass"], ps["plant.rider.pedal_force"]
     human = Scenario(T, {"grade": Constant(0.0), "converter ratio": Constant(0.0)}, solver=RK4,
                      tick=ps["controller.sample_time"])
-    pp = _plant_variants(plant, [{("rider", "mass"): m, ("rider", "pedal_force"): f0 * m / m0}
-                                 for m in setup.masses])
+    pp = _variants(system, ps, [{"plant.rider.mass": m, "plant.rider.pedal_force": f0 * m / m0}
+                                for m in setup.masses])
     done("rider", sim.batch(plant, None, human, plant_params=pp), [f"M_r = {m:g} kg" for m in setup.masses],
          pp)
 
     say("Figs. 4-6: number of cells")
-    pp = _plant_variants(plant, [{("stack", "cells"): k} for k in setup.cells])
+    pp = _variants(system, ps, [{"plant.stack.cells": k} for k in setup.cells])
     done("cells", sim.batch(plant, ctrls, flat, plant_params=pp), [f"k = {k:g}" for k in setup.cells], pp)
 
     say("Figs. 7-9: hydrogen pressure")
-    pp = _plant_variants(plant, [{("stack", "fuel_pressure"): p} for p in setup.pressures])
+    pp = _variants(system, ps, [{"plant.stack.fuel_pressure": p} for p in setup.pressures])
     done("pressure", sim.batch(plant, ctrls, flat, plant_params=pp),
          [f"P_H2 = {p:g} bar" for p in setup.pressures], pp)
 
     say("Fig. 10: slope without and with control")
-    cp = dict(ctrls[0].params)
-    cps = sim.stack([{**cp, "speed_control": 0.0}, {**cp, "speed_control": 1.0}])
+    cps = _variants(system, ps, [{"controller.speed_control": False}, {"controller.speed_control": True}], tree=1)
     done("slope", sim.batch(plant, ctrls, slope, controller_params=cps),
          ["without control", "with PI control"])
     return out

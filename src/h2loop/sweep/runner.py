@@ -8,7 +8,6 @@ and a design's numbers do not depend on which chunk it ran in.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import equinox as eqx
@@ -43,32 +42,42 @@ def _params_of(system):
 
 
 def _skeleton(system):
-    """Plant and controllers without their numbers: what must not change between designs of one batch."""
-    def fields(m):
-        return type(m), tuple((f.name, getattr(m, f.name)) for f in dataclasses.fields(m) if f.name != "params")
+    """Plant and controllers without their numbers (the pytree structure, static fields included): what must
+    not change between designs of one batch."""
+    return jax.tree_util.tree_structure((system.plant, system.controllers))
 
-    return fields(system.plant), tuple(fields(c) for c in system.controllers)
+
+def _design_params(spec, ref, design):
+    """``(params trees, own schedules)`` of one design: through the reference system's binding when every
+    varied key is a number of it (no rebuild), else by building the design's system (structural keys)."""
+    ref_system, scenario = ref
+    params = spec.base.params.with_overrides(design)  # validated once: key, type, range
+    if ref_system.binding is not None and all(k in ref_system.binding for k in design):
+        pp, cps = ref_system.values_for({k: params[k] for k in design})
+        return (pp, cps), None
+    system, own = prepare(spec.base, params)
+    if _skeleton(system) != _skeleton(ref_system):
+        raise H2loopError("this design changes the structure of the system (not only numbers); "
+                          "sweep it in separate sweeps")
+    return _params_of(system), (own.signals, own.initial_state)
 
 
 def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
     """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design."""
     ref_system, scenario = prepare(spec.base) if ref is None else ref
     ref_schedule = (scenario.signals, scenario.initial_state)
-    ref_static = _skeleton(ref_system)
     ref_tree = jax.tree_util.tree_structure(_params_of(ref_system))
     rows, valid, trees = [], [], []
     for design in chunk:
         row = {"key": design_key(spec.fingerprint, design), **design, "status": "ok", "message": ""}
         try:
-            system, own = prepare(spec.base, spec.base.params.with_overrides(design))
-            tree = _params_of(system)
-            static = _skeleton(system)
-            if jax.tree_util.tree_structure(tree) != ref_tree or not eqx.tree_equal(static, ref_static):
+            tree, own = _design_params(spec, (ref_system, scenario), design)
+            if jax.tree_util.tree_structure(tree) != ref_tree:
                 raise H2loopError("this design changes the structure of the system (not only numbers); "
                                   "sweep it in separate sweeps")
             # the batch shares one scenario: a design whose default schedules or initial state depend on its
             # parameters (e.g. set-points relative to its own nominal point) cannot run in it
-            if not eqx.tree_equal((own.signals, own.initial_state), ref_schedule):
+            if own is not None and not eqx.tree_equal(own, ref_schedule):
                 raise H2loopError("this design changes the scenario's schedules or initial state (they depend "
                                   "on its parameters); give them explicitly in the scenario's [signals] and "
                                   "[initial] tables")

@@ -12,6 +12,7 @@ import dataclasses
 from collections.abc import Callable, Mapping
 
 from ..core.controller import AbstractController
+from ..core.declare import Binding
 from ..core.plant import AbstractPlant
 from ..core.signal import AbstractSignal
 from ..core.trajectory import Trajectory
@@ -42,6 +43,10 @@ class System:
         ``postprocess_batch(trajectory, plant_params) -> trajectory`` (columns and parameters with a leading
         design axis) and ``summarize_batch(trajectory) -> dict`` of arrays over the designs. Design ``i`` of
         their results must equal ``postprocess`` / ``summarize`` of design ``i`` alone.
+    binding : Binding, optional
+        Which parameter-set keys feed which leaves of the plant's and the controllers' ``params`` (from the
+        components' declared parameters): a design of those keys is applied to the built system without
+        rebuilding it (:meth:`values_for`). Keys not in it are structural (they change what is built).
     """
 
     plant: AbstractPlant
@@ -53,3 +58,24 @@ class System:
     postprocess: Callable[[Trajectory], Trajectory] | None = None
     postprocess_batch: Callable[[Trajectory, object], Trajectory] | None = None
     summarize_batch: Callable[[Trajectory], dict] | None = None
+    binding: Binding | None = None
+
+    @property
+    def trees(self) -> tuple:
+        """``(plant.params, controller_0.params, ...)``."""
+        return (self.plant.params, *(c.params for c in self.controllers))
+
+    def values_for(self, values: Mapping[str, object]) -> tuple:
+        """``(plant_params, controller_params)`` with ``values`` (key → validated number) set, no rebuild.
+
+        Raises
+        ------
+        H2loopError
+            When the system has no binding, or for a key that is not a number of it (a structural key).
+        """
+        from ..core.errors import H2loopError
+
+        if self.binding is None:
+            raise H2loopError(f"system of {type(self.plant).__name__} declares no parameter binding")
+        trees = self.binding.apply(self.trees, values)
+        return trees[0], tuple(trees[1:])

@@ -1,8 +1,9 @@
 """The fuel-cell pedal-assist bicycle of parameter set ``hung2020``: plant, PAS/PI controller, grade schedule.
 
-``build(params)`` makes the :class:`~h2loop.models.bicycle.Bicycle` plant from the ``plant.*`` keys and the
-:class:`~h2loop.controllers.pas_pi.PasPI` controller from the ``controller.*`` keys (plus the plant constants
-it needs: K_b, R_a, R_w, L_c, F_h). The default ``grade`` signal is flat (G = 0); the slope scenarios replace
+``build(params)`` connects the four components of :mod:`h2loop.models.ebike` (stack, converter, hub motor,
+bicycle with rider), each bound from its declared ``plant.*`` keys, and binds the
+:class:`~h2loop.controllers.pas_pi.PasPI` controller from its ``controller.*`` keys and the plant constants it
+declares (K_b, R_a, R_w, L_c, F_h). The default ``grade`` signal is flat (G = 0); the slope scenarios replace
 it with the staircase :func:`slope_staircase` (0 → 1.7 % at 40 s → 2.6 % at 80 s).
 
 :func:`summarize` computes the reference specification's metrics (section 2, "Metrics") from the logged
@@ -15,13 +16,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..controllers.pas_pi import PasPI
+from ..core.declare import Binding, make
 from ..core.signal import Constant, Steps
 from ..core.trajectory import Trajectory
-from ..models.bicycle import LEAN_OUTPUTS, Bicycle, nest_values, output_columns
+from ..models.ebike import COMPONENTS, ebike
+from ..sim.outputs import output_columns
 from .base import System
 
-__all__ = ["build", "controller_values", "summarize", "metrics", "slope_staircase", "with_outputs", "WINDOWS",
-           "OVERVIEW"]
+__all__ = ["build", "binding", "summarize", "metrics", "slope_staircase", "with_outputs", "WINDOWS", "OVERVIEW"]
 
 WINDOWS = {"flat": (35.0, 40.0), "grade 1.7 %": (75.0, 80.0), "grade 2.6 %": (115.0, 120.0),
            "sweep": (110.0, 120.0)}
@@ -38,21 +40,10 @@ def slope_staircase(times=(0.0, 40.0, 80.0), values=(0.0, 0.017, 0.026)) -> Step
     return Steps(list(times), list(values))
 
 
-def controller_values(params) -> dict:
-    """The numbers of the PAS/PI controller, from the ``controller.*`` and the shared ``plant.*`` keys."""
-    return {
-        "filter_time": params["controller.pas.filter_time"],
-        "full_assist_torque": params["controller.pas.full_assist_torque"],
-        "current_limit": params["controller.current_limit"],
-        "nominal_ratio": params["controller.nominal_ratio"],
-        "kp": params["controller.kp"], "ki": params["controller.ki"], "u_max": params["controller.u_max"],
-        "speed_reference": params["controller.speed_reference"],
-        "back_emf_constant": params["plant.motor.back_emf_constant"],
-        "resistance": params["plant.motor.resistance"],
-        "wheel_radius": params["plant.bike.wheel_radius"],
-        "crank_length": params["plant.bike.crank_length"],
-        "pedal_force": params["plant.rider.pedal_force"],
-    }
+def binding() -> Binding:
+    """Parameter-set keys → leaves of the e-bike's plant (tree 0) and PAS/PI (tree 1) pytrees."""
+    parts = [(0, (name,), prefix, cls.parameters) for name, (cls, prefix) in COMPONENTS.items()]
+    return Binding.of(parts + [(1, (), "controller", PasPI.parameters)])
 
 
 def build(params) -> System:
@@ -62,17 +53,16 @@ def build(params) -> System:
     (:func:`with_outputs`) adds every other output (stack current and power, propulsion force, flows, ...)
     evaluated on the logged samples, the same numbers at a fraction of the cost.
     """
-    plant = Bicycle(nest_values(params.values("plant.")), outputs=LEAN_OUTPUTS)
-    ctrl = PasPI(controller_values(params), sample_time=params["controller.sample_time"],
-                 speed_control=bool(params["controller.speed_control"]))
+    plant = ebike(params)
+    ctrl = make(PasPI, params, "controller", sample_time=params["controller.sample_time"])
     return System(plant, (ctrl,), {"grade": Constant(0.0)}, overview=OVERVIEW, summarize=summarize,
                   postprocess=lambda traj: with_outputs(traj, plant),
                   postprocess_batch=lambda traj, pp: with_outputs(traj, plant, pp),
-                  summarize_batch=lambda traj: metrics(traj.columns))
+                  summarize_batch=lambda traj: metrics(traj.columns), binding=binding())
 
 
-def with_outputs(traj: Trajectory, plant: Bicycle, params=None) -> Trajectory:
-    """``traj`` with every plant output added as a column (:func:`~h2loop.models.bicycle.output_columns`).
+def with_outputs(traj: Trajectory, plant, params=None) -> Trajectory:
+    """``traj`` with every component output added as a column (:func:`~h2loop.sim.output_columns`).
 
     ``params`` are the plant parameters of the run (batched like the trajectory); default ``plant.params``.
     """
