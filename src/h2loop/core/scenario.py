@@ -34,6 +34,10 @@ class SolverOptions:
         Tolerances of the adaptive methods.
     max_steps : int
         Most steps an adaptive method may take within one tick before it reports failure.
+    groups : tuple of (tuple of str, SolverOptions)
+        Multirate co-simulation of a composite plant: each group of components (by name) advanced by its own
+        solver between ticks, the other groups' states held (:mod:`h2loop.sim.multirate`); the components in
+        no group are advanced together by this solver. Empty: the whole plant with this solver.
     """
 
     method: str = "rk4"
@@ -41,8 +45,16 @@ class SolverOptions:
     rtol: float = 1e-8
     atol: float = 1e-10
     max_steps: int = 4096
+    groups: tuple = ()
 
     def __post_init__(self):
+        groups = tuple((tuple(names), o) for names, o in self.groups)
+        for names, o in groups:
+            if not names or not all(isinstance(n, str) for n in names):
+                raise ParameterError("simulation.groups.components", list(names), "a non-empty list of names")
+            if not isinstance(o, SolverOptions) or o.groups:
+                raise ParameterError("simulation.groups", o, "SolverOptions without groups of their own")
+        object.__setattr__(self, "groups", groups)
         if self.method not in SOLVERS:
             raise ParameterError("simulation.solver", self.method, "one of " + ", ".join(SOLVERS))
         for name, v, lo, hi in (("step", self.step, 0.0, 1e4), ("rtol", self.rtol, 0.0, 1.0),

@@ -17,6 +17,10 @@ Format::
     solver = "rk4"                 # rk4 | tsit5 | dopri5 | kvaerno5
     step = 0.001
     log_interval = 0.01
+    [[simulation.groups]]          # multirate (composite plants): these components with their own solver
+    components = ["reformer"]
+    solver = "rosenbrock"
+    rtol = 1e-6
 
 ``--set KEY=VALUE`` overrides any key with the same validation (``plant.stack.cells=30``,
 ``simulation.duration=60``, ``signals.grade.values=[0,0.01,0.02]``). A mistyped key gets a close-match
@@ -48,8 +52,19 @@ class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid", strict=True)
 
 
+class GroupSection(_Strict):
+    """``[[simulation.groups]]``: components of a composite advanced by their own solver (multirate)."""
+
+    components: list[str] = pydantic.Field(min_length=1)
+    solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
+    step: float = pydantic.Field(1e-3, gt=0, le=1e4)
+    rtol: float = pydantic.Field(1e-8, gt=0, le=1)
+    atol: float = pydantic.Field(1e-10, gt=0, le=1)
+    max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
+
+
 class SimulationSection(_Strict):
-    """``[simulation]``: duration, solver, tolerances and logging."""
+    """``[simulation]``: duration, solver, tolerances and logging; ``[[simulation.groups]]`` for multirate."""
 
     duration: float = pydantic.Field(gt=0, le=1e9)
     solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
@@ -58,6 +73,7 @@ class SimulationSection(_Strict):
     atol: float = pydantic.Field(1e-10, gt=0, le=1)
     max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
     log_interval: float | None = pydantic.Field(None, gt=0)
+    groups: list[GroupSection] = []
 
 
 class SignalSection(_Strict):
@@ -239,7 +255,9 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
     for k, v in initial.items():
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise ParameterError(f"initial.{k}", v, "a number")
-    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps)
+    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
+                   for g in s.groups)
+    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
     scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
     desc = data.get("description", "")
     return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source)

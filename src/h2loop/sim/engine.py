@@ -34,15 +34,26 @@ STATUS_MESSAGES = {
 
 
 def _advance(plant, plan: Plan):
-    if plan.method == "rk4":
-        return rk4_advance(plant, plan.steps_per_tick, pack_invariants=not plan.batched)
-    if plan.method == "rosenbrock":
+    main = (plan.method, plan.steps_per_tick, plan.rtol, plan.atol, plan.max_steps)
+    if plan.groups:  # multirate: each group of components with its own solver (see .multirate)
+        from .multirate import multirate_advance
+
+        return multirate_advance(plant, plan.groups,
+                                 lambda g, o: _solver(g, main if o is None else o, plan.batched))
+    return _solver(plant, main, plan.batched)
+
+
+def _solver(plant, opts, batched):
+    method, steps_per_tick, rtol, atol, max_steps = opts
+    if method == "rk4":
+        return rk4_advance(plant, steps_per_tick, pack_invariants=not batched)
+    if method == "rosenbrock":
         from .block_rosenbrock import block_rosenbrock_advance
 
-        return block_rosenbrock_advance(plant, plan.rtol, plan.atol, plan.max_steps)
+        return block_rosenbrock_advance(plant, rtol, atol, max_steps)
     from .adaptive import adaptive_advance  # diffrax is imported only when an adaptive solver is used
 
-    return adaptive_advance(plant, plan.method, plan.rtol, plan.atol, plan.max_steps)
+    return adaptive_advance(plant, method, rtol, atol, max_steps)
 
 
 def run(plant, controllers, signals, pp, cps, plan: Plan):
@@ -97,7 +108,7 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
 
     # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
     # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
-    check_rows = plan.method == "rk4" and plan.log_every == 1
+    check_rows = plan.method == "rk4" and plan.log_every == 1 and not plan.groups
 
     def tick_fn(carry, n):
         if check_rows:

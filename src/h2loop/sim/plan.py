@@ -32,6 +32,9 @@ class Plan:
     columns: tuple[str, ...]
     extra_keys: tuple[str, ...]
     initial: tuple[tuple[int, float], ...]
+    groups: tuple = ()
+    """Multirate groups ``((component names), (method, steps_per_tick, rtol, atol, max_steps))`` (empty: the
+    whole plant with one solver); see :mod:`.multirate`."""
     batched: bool = False
     """Traced for a batch of designs (``vmap``): the right-hand side's invariants are left to XLA's hoisting
     (over a batch they are contiguous vectors) instead of packed (:mod:`.hoist`), and ``log``/``cos`` of
@@ -100,6 +103,8 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
     if len(set(cols)) != len(cols):
         dup = sorted({c for c in cols if cols.count(c) > 1})
         raise H2loopError(f"{type(plant).__name__}: duplicate signal labels {dup}")
+    groups = tuple((tuple(names), (o.method, max(1, math.ceil(tick / o.step * (1 - 1e-12))), o.rtol, o.atol,
+                                   o.max_steps)) for names, o in opts.groups)
     return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, opts.method, steps_per_tick,
                 opts.rtol, opts.atol, opts.max_steps, tuple(cols), tuple(extra_keys),
-                tuple(initial))
+                tuple(initial), groups)
