@@ -108,14 +108,11 @@ def scipy_run(ps):
     return y
 
 
-def sweep_params(plant):
-    """The spec's 40 × 25 grid as one batched parameter pytree."""
-    designs = []
-    for a in range(40):
-        for b in range(25):
-            pp = {g: dict(v) for g, v in plant.params.items()}
-            pp["stack"].update(cells=10 + 30 * a / 39, fuel_pressure=1 + 2.5 * b / 24)
-            designs.append(pp)
+def sweep_params(system):
+    """The spec's 40 × 25 grid as one batched parameter pytree (through the system's parameter binding)."""
+    designs = [system.values_for({"plant.stack.cells": 10 + 30 * a / 39,
+                                  "plant.stack.fuel_pressure": 1 + 2.5 * b / 24})[0]
+               for a in range(40) for b in range(25)]
     return h2loop.sim.stack(designs)
 
 
@@ -140,7 +137,7 @@ def main(argv=None):
         flat = bike.build(params.load("hung2020"))
         scs = Scenario(T_END, {"grade": flat.signals["grade"]}, solver=SolverOptions("rk4", 1e-3),
                        log_interval=1.0)
-        bp = sweep_params(flat.plant)
+        bp = sweep_params(flat)
         first_s, best_s, trs = timed(lambda: h2loop.batch(flat.plant, flat.controllers, scs, plant_params=bp),
                                      repeat=1)
         e = trs["stack energy [J]"]

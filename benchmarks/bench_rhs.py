@@ -56,9 +56,10 @@ def _loop(plant, n_ticks, pack, vector, batched, emitters):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 5
-    plant = bike.build(params.load("hung2020")).plant
+    system = bike.build(params.load("hung2020"))
+    plant = system.plant
     p1 = jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=float), plant.params)
-    pb = sweep_params(plant)
+    pb = sweep_params(system)
     cases = []  # (workload, implementation, args, fn, engine's choice?, design-steps)
     for pack, emit in itertools.product((True, False), (False, True)):
         impl = f"{'packed' if pack else 'XLA-hoisted'} invariants, {'new' if emit else 'classic'} emitter"

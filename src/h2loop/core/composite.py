@@ -73,6 +73,8 @@ class Composite(AbstractPlant):
     _logged: tuple = eqx.field(static=True)
     _index: dict = eqx.field(static=True)
     _names: tuple = eqx.field(static=True)
+    _fed: frozenset = eqx.field(static=True)
+    _labels: dict = eqx.field(static=True)
 
     def __init__(self, components, wiring, offsets, order, states, inputs, outputs, names, logged):
         self.components = dict(components)
@@ -81,21 +83,42 @@ class Composite(AbstractPlant):
         self.states, self.inputs, self.outputs, self.names = states, inputs, outputs, names
         self._logged = logged
         self._names = tuple(components)  # JAX flattens dicts in key order: keep the component order apart
+        self._fed = frozenset((a, b) for row in wiring for kind, a, b in row if kind == "output")
+        public = dict(names)
+        self._labels = {(c, k): f"{public.get(f'{c}.{v.name}', f'{c}.{v.name}')} [{v.unit}]"
+                        for c in self._names for k, v in enumerate(self.components[c].outputs)}
         self._index = {name: i for i, name in enumerate(self._names)}
 
     # -- evaluation ------------------------------------------------------------------------------------
     def _slices(self, x):
         return {name: x[a:b] for name, (a, b) in zip(self._names, self._offsets, strict=True)}
 
-    def _resolve(self, t, x, u, p, xp=jnp):
-        """Every component's state slice and full input vector, and every component's outputs."""
-        xs = self._slices(x)
+    def _closure(self, targets):
+        """The output nodes ``targets`` and every output node they read through feedthrough inputs."""
+        deps = {(c, k): d for c, k, d in self._order}
+        need, todo = set(), list(targets)
+        while todo:
+            node = todo.pop()
+            if node in need:
+                continue
+            need.add(node)
+            for i in deps[node]:
+                kind, a, b = self._wiring[self._index[node[0]]][i]
+                if kind == "output":
+                    todo.append((a, b))
+        return need
+
+    def _resolve(self, t, x, u, p, xp=jnp, targets=None):
+        """Every component's state slice and full input vector, and the outputs ``targets`` (default: every
+        output) with what they read; only what is needed is traced."""
+        comps, wiring, index = self.components, self._wiring, self._index  # (module attribute access is slow)
+        xs = {name: x[a:b] for name, (a, b) in zip(self._names, self._offsets, strict=True)}
         outs: dict = {}
         memo: dict = {}
 
         def inputs_of(c):
             vals = []
-            for kind, a, b in self._wiring[self._index[c]]:
+            for kind, a, b in wiring[index[c]]:
                 if kind == "ext":
                     vals.append(u[a])
                 elif kind == "state":
@@ -104,25 +127,36 @@ class Composite(AbstractPlant):
                     vals.append(outs.get((a, b)))
             return vals
 
+        def pack(c, vals):
+            # a component that reads its inputs one by one gets them as a tuple: each element keeps its own
+            # dependencies (a held signal stays a loop invariant for sim/hoist.py instead of joining a vector)
+            return tuple(vals) if comps[c].elementwise_inputs else _stack(vals, xp)
+
+        need = None if targets is None else self._closure(targets)
+        zero = xp.zeros(xp.shape(t)) if xp is not jnp else 0.0  # an input the output being computed does not read
         for c, k, _deps in self._order:  # outputs in dependency order: their inputs are ready
+            if need is not None and (c, k) not in need:
+                continue
             vals = inputs_of(c)
             key = (c, tuple(v is not None for v in vals))
             if key not in memo:
-                filled = [0.0 * t if v is None else v for v in vals]  # unread by output k (feedthrough)
-                memo[key] = self.components[c].evaluate_outputs(t, xs[c], _stack(filled, xp), p[c], xp)
+                comp = comps[c]
+                filled = [zero if v is None else v for v in vals]
+                memo[key] = type(comp).evaluate_outputs(comp, t, xs[c], pack(c, filled), p[c], xp)
             outs[(c, k)] = memo[key][k]
-        us = {c: _stack(inputs_of(c), xp) for c in self._names}
+        us = {c: pack(c, inputs_of(c)) for c in self._names} if targets is None or self._fed <= need else None
         return xs, us, outs
 
     def f(self, t, x, u, p):
         """The components' derivatives, concatenated in state order."""
-        xs, us, _ = self._resolve(t, x, u, p)
-        parts = [self.components[c].f(t, xs[c], us[c], p[c]) for c in self._names]
+        xs, us, _ = self._resolve(t, x, u, p, targets=self._fed)
+        comps = self.components
+        parts = [type(comps[c]).f(comps[c], t, xs[c], us[c], p[c]) for c in self._names]
         return jnp.concatenate([jnp.reshape(d, (-1,)) for d in parts]) if parts else jnp.zeros((0,))
 
     def g(self, t, x, u, p):
         """The logged outputs (every component output unless :func:`connect` chose fewer)."""
-        _, _, outs = self._resolve(t, x, u, p)
+        _, _, outs = self._resolve(t, x, u, p, targets=self._logged)
         vals = [outs[key] for key in self._logged]
         return jnp.stack(vals) if vals else jnp.zeros((0,), dtype=x.dtype)
 
@@ -135,8 +169,8 @@ class Composite(AbstractPlant):
     def named_outputs(self, t, x, u, p, xp=jnp) -> dict:
         """Every output of every component as ``{label: value}`` (public names, e.g. ``"stack power [W]"``)."""
         outs = self.component_outputs(t, x, u, p, xp)
-        return {f"{self.public(c, 'output', k)} [{self.components[c].outputs[k].unit}]": v
-                for (c, k), v in outs.items()}
+        labels = self._labels
+        return {labels[key]: v for key, v in outs.items()}
 
     def public(self, comp: str, kind: str, index: int) -> str:
         """The public name of port ``index`` of kind 'state' | 'input' | 'output' of component ``comp``."""

@@ -40,6 +40,10 @@ class AbstractPlant(eqx.Module):
         """Output vector (shape ``(n_outputs,)``). Default: no outputs beyond the states."""
         return jnp.zeros((0,), dtype=x.dtype)
 
+    elementwise_inputs = False
+    """Whether ``f`` and ``g`` read ``u`` only element by element (``u[i]``): a composite then passes the
+    inputs as a tuple, which keeps a held input a loop invariant (faster loops); otherwise as one vector."""
+
     def initial_state(self, p):
         """The state the scenario starts from unless it names another. Default: zeros."""
         return jnp.zeros((len(self.states),))

@@ -48,6 +48,7 @@ class Bicycle(AbstractPlant):
     """The bicycle with rider (module docstring); ``params`` nested as :data:`BICYCLE_PARAMETERS` bind them."""
 
     parameters = BICYCLE_PARAMETERS
+    elementwise_inputs = True
     params: dict
     states: tuple = eqx.field(static=True, default=variables(
         ("distance", "m", "distance travelled x"), ("speed", "m/s", "ground speed v"),

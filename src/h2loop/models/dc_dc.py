@@ -31,6 +31,7 @@ class DcDcConverter(AbstractPlant):
     """The converter (module docstring); ``params = {"efficiency": η}`` with ``0 < η ≤ 1``."""
 
     parameters = (Param("efficiency", "-"),)
+    elementwise_inputs = True
     params: dict
     states: tuple = eqx.field(static=True, default=())
     inputs: tuple = eqx.field(static=True, default=variables(

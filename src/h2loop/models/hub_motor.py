@@ -32,6 +32,7 @@ class HubMotor(AbstractPlant):
     :func:`~h2loop.models.dc_motor.check_motor`."""
 
     parameters = MOTOR_PARAMETERS
+    elementwise_inputs = True
     params: dict
     states: tuple = eqx.field(static=True, default=variables(("armature current", "A", "armature current i_a")))
     inputs: tuple = eqx.field(static=True, default=variables(

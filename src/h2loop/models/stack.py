@@ -58,6 +58,7 @@ class PemStack(AbstractPlant):
     """
 
     parameters = STACK_PARAMETERS
+    elementwise_inputs = True
     params: dict
     states: tuple = eqx.field(static=True, default=variables(
         ("energy", "J", "stack electrical energy ∫P dt"), ("hydrogen used", "mol", "hydrogen consumed n_H2")))

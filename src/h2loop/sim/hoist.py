@@ -35,6 +35,43 @@ def _eval(eqns, env: dict, outvars) -> list:
     return jax.core.eval_jaxpr(jaxpr, [], *[env[v] for v in ins])
 
 
+def _cse(jaxpr):
+    """``(eqns, outvars)`` of ``jaxpr`` with repeated equations merged (same primitive, parameters and inputs).
+
+    A composite plant evaluates a component's equations once per pattern of ready inputs
+    (:mod:`h2loop.core.composite`), so the same parameter-only expressions appear several times. XLA would merge
+    them, but only before they are packed: two packed copies of one invariant read different slots, and the
+    varying computations built on them are then computed twice. Equations with effects or sub-jaxprs are kept
+    as they are.
+    """
+    subst: dict = {}
+    seen: dict = {}
+    eqns = []
+
+    def sub(v):
+        return subst.get(v, v) if _is_var(v) else v
+
+    for eqn in jaxpr.eqns:
+        invars = [sub(v) for v in eqn.invars]
+        key = None
+        if not eqn.effects:
+            try:
+                ins = tuple(id(v) if _is_var(v) else ("literal", repr(v.val), str(v.aval)) for v in invars)
+                key = (eqn.primitive, ins, tuple(sorted(eqn.params.items())))
+                hash(key)
+            except TypeError:
+                key = None
+        if key is not None and key in seen:
+            for a, b in zip(eqn.outvars, seen[key], strict=True):
+                subst[a] = b
+            continue
+        new = eqn.replace(invars=invars) if invars != list(eqn.invars) else eqn
+        if key is not None:
+            seen[key] = new.outvars
+        eqns.append(new)
+    return eqns, [sub(v) for v in jaxpr.outvars]
+
+
 def split(fun, inv, var):
     """Split ``fun(inv, var)`` into ``(pre, post)`` with ``post(pre(inv), var) == fun(inv, var)``.
 
@@ -54,7 +91,8 @@ def split(fun, inv, var):
         ``post(c, var)``, the varying part.
     """
     closed = jax.make_jaxpr(fun)(inv, var)
-    jaxpr = closed.jaxpr
+    eqns, outvars = _cse(closed.jaxpr)
+    jaxpr = closed.jaxpr.replace(eqns=eqns, outvars=outvars)
     out_tree = jax.tree_util.tree_structure(jax.eval_shape(fun, inv, var))
     n_inv = len(jax.tree_util.tree_leaves(inv))
     consts = dict(zip(jaxpr.constvars, closed.consts, strict=True))
