@@ -73,3 +73,17 @@ def test_a_function_without_invariant_work_packs_nothing():
     pre, post = split(lambda inv, var: var * 2.0, jnp.zeros(()), jnp.ones(3))
     assert pre(jnp.zeros(())).shape == (0,)
     np.testing.assert_array_equal(post(pre(jnp.zeros(())), jnp.ones(3)), 2.0 * jnp.ones(3))
+
+
+def test_repeated_invariant_expressions_are_packed_once():
+    """Oracle: a function evaluating the same parameter-only expression twice (as a composite plant does, once
+    per pattern of ready inputs) packs it once, and the result is bitwise that of the function."""
+    def twice(inv, var):
+        a = jnp.log(inv) * var
+        b = jnp.log(inv) * 2.0 + var
+        return a + b
+
+    inv, var = jnp.asarray(3.0), jnp.asarray(1.5)
+    pre, post = split(twice, inv, var)
+    assert pre(inv).shape == (1,)
+    _same(post(pre(inv), var), twice(inv, var))
