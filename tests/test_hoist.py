@@ -85,5 +85,5 @@ def test_repeated_invariant_expressions_are_packed_once():
 
     inv, var = jnp.asarray(3.0), jnp.asarray(1.5)
     pre, post = split(twice, inv, var)
-    assert pre(inv).shape == (1,)
+    assert pre(inv).shape == (2,)  # log(inv) once (not twice) and log(inv) * 2
     _same(post(pre(inv), var), twice(inv, var))
