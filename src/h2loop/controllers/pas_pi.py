@@ -14,6 +14,10 @@ reference specification). Every sample ``t_n = n T_s``, from ``n = 0`` on, with 
    ``(d_n < u_n and e_n > 0)`` or ``(u_n < 0 and e_n < 0)`` (output saturation, PAS gating, current limit).
 
 A stack voltage ≤ 0 gives ``d_lim = 0`` (no drive) instead of a division by zero.
+
+Option ``derate`` (the chain of chain spec §5.6): the name of an upstream signal ``s_p`` (e.g. a buffer-pressure
+derate) that multiplies the assist level in step 4, ``d_n = max(0, min(s_n s_p clamp(u_n, 0, u_max), d_lim))``;
+without it the controller is the one above.
 """
 
 from __future__ import annotations
@@ -66,16 +70,19 @@ class PasPI(AbstractController):
         ``params["speed_control"]``, else off.
     output : str
         Name of the written plant input (default ``"converter ratio"``).
+    derate : str, optional
+        Name of an upstream signal multiplying the assist level (module docstring); default none.
     """
 
     params: dict
     sample_time: float = eqx.field(static=True)
     outputs: tuple = eqx.field(static=True)
+    derate: str | None = eqx.field(static=True, default=None)
 
     parameters = PAS_PI_PARAMETERS
 
     def __init__(self, params, sample_time: float = 0.01, speed_control: bool | None = None,
-                 output: str = "converter ratio"):
+                 output: str = "converter ratio", derate: str | None = None):
         if speed_control is None:
             speed_control = bool(params.get("speed_control", 0.0))
         missing = [k for k in PAS_PI_KEYS if k not in params]
@@ -94,6 +101,7 @@ class PasPI(AbstractController):
         vals["speed_control"] = 1.0 if speed_control else 0.0  # a number, so one compiled loop serves both
         self.params = vals
         self.sample_time = float(sample_time)
+        self.derate = derate
         self.outputs = (Variable(output, "-", "converter voltage ratio d_n"),
                         Variable("assist level", "-", "PAS assist level s_n"),
                         Variable("speed demand", "-", "demand u_n before PAS gating and limits"))
@@ -117,7 +125,8 @@ class PasPI(AbstractController):
         omega = v / p["wheel_radius"]
         num = p["back_emf_constant"] * omega + p["resistance"] * p["current_limit"]
         d_lim = jnp.where(v_s > 0.0, num / jnp.where(v_s > 0.0, v_s, 1.0), 0.0)
-        d = jnp.maximum(0.0, jnp.minimum(s * jnp.clip(u, 0.0, p["u_max"]), d_lim))
+        gate = s if self.derate is None else s * r[self.derate]
+        d = jnp.maximum(0.0, jnp.minimum(gate * jnp.clip(u, 0.0, p["u_max"]), d_lim))
         hold = ((d < u) & (e > 0.0)) | ((u < 0.0) & (e < 0.0)) | ~on
         integ = jnp.where(hold, integ, integ + p["ki"] * ts * e)
         out = {self.outputs[0].name: d, "assist level": s, "speed demand": u}

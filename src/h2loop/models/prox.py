@@ -111,7 +111,7 @@ class Prox(AbstractPlant):
                               + (Variable("air flow", "mol/s", "air fed to the PrOx F_air"),))
     outputs: tuple = eqx.field(static=True, default=stream_variables() + variables(
         ("H2 oxidation", "mol/s", "H2 oxidised H_ox"), ("lambda", "-", "oxygen excess 2 F_O2 / F_CO"),
-        ("CO dry", "ppm", "outlet CO per dry outlet gas")))
+        ("CO dry", "ppm dry", "outlet CO per dry outlet gas")))
 
     def __init__(self, params):
         k, y = float(params["rate_ratio"]), float(params["air_oxygen_fraction"])

@@ -38,8 +38,8 @@ class ReformerBundle(AbstractPlant):
         One tube, with its own parameters.
     scale : float
         σ [-] in [1, 10] (``plant.reformer.scale``).
-    initial_inputs : sequence of 6 floats
-        The per-tube inputs of the steady state the bundle starts from (:meth:`initial_state`).
+    initial_state : array, optional
+        The tube state the bundle starts from (:meth:`initial_state`); default the tube's nominal steady state.
     """
 
     parameters = (Param("scale", "-"),)
@@ -51,15 +51,15 @@ class ReformerBundle(AbstractPlant):
         ("T_in", "K", "feed gas temperature"), ("T_F1", "K"), ("T_F2", "K"), ("T_F3", "K")))
     outputs: tuple = eqx.field(static=True, default=stream_variables() + variables(("T_out", "K")))
 
-    def __init__(self, tube: ReformerPlant, scale: float, initial_inputs):
+    def __init__(self, tube: ReformerPlant, scale: float, initial_state=None):
         s = float(scale)
         if not 1.0 <= s <= 10.0:
             raise ParameterError("plant.reformer.scale", s, "[1, 10]")
-        u0 = np.asarray(initial_inputs, dtype=float)
-        if u0.shape != (6,) or not np.all(np.isfinite(u0)):
-            raise ParameterError("initial_inputs", initial_inputs, "6 finite per-tube inputs")
+        x0 = np.asarray(tube.initial_state(tube.params) if initial_state is None else initial_state, dtype=float)
+        if x0.shape != (len(tube.states),) or not np.all(np.isfinite(x0)):
+            raise ParameterError("initial_state", initial_state, f"{len(tube.states)} finite tube states")
         self.tube = tube
-        self.params = {"scale": s, "tube": tube.params, "initial_inputs": jnp.asarray(u0)}
+        self.params = {"scale": s, "tube": tube.params, "x0": jnp.asarray(x0)}
         self.states = tube.states
 
     def feedthrough(self):
@@ -83,10 +83,15 @@ class ReformerBundle(AbstractPlant):
         return self.outlet(x, p)
 
     def initial_state(self, p):
-        """The tube's marching steady state at ``initial_inputs``."""
-        from .reformer.steady_state import steady_state
+        """The tube state given at construction (a steady state)."""
+        return p["x0"]
 
-        return steady_state(self.tube, p["initial_inputs"], p["tube"])
+    def evaluate_outputs(self, t, x, u, p, xp=jnp):
+        if xp is jnp:
+            return self.g(t, x, u, p)
+        import jax
+
+        return np.asarray(jax.vmap(lambda xi: self.outlet(xi, p))(jnp.asarray(np.reshape(x, (x.shape[0], -1)).T))).T
 
     def block_structure(self):
         return self.tube.block_structure()

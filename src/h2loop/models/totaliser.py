@@ -1,8 +1,8 @@
 """Totalisers: components that integrate flows (or a shaft power) for the ledgers of a chain.
 
-:class:`Totaliser` passes rates through unchanged and integrates each, ``dN_i/dt = F_i``; :class:`ShaftMeter`
-integrates the mechanical power delivered at a shaft, ``dW/dt = (T_em − T_f) ω`` (the wheel energy
-W_m = ∫(K_b i_a⁺ − B_1 ω_m) ω_m dt of chain spec §3.5).
+:class:`Totaliser` passes rates through unchanged (output ``"<rate> out"``) and integrates each,
+``dN_i/dt = F_i``; :class:`ShaftMeter` integrates the mechanical power delivered at a shaft,
+``dW/dt = (T_em − T_f) ω`` (the wheel energy W_m = ∫(K_b i_a⁺ − B_1 ω_m) ω_m dt of chain spec §3.5).
 """
 
 from __future__ import annotations
@@ -34,11 +34,11 @@ class Totaliser(AbstractPlant):
         rates = variables(*[r for r, _ in pairs])
         self.states = variables(*[s for _, s in pairs])
         self.inputs = rates
-        self.outputs = rates
+        self.outputs = tuple(Variable(f"{v.name} out", v.unit, v.description) for v in rates)
         self.params = {}
 
     def feedthrough(self):
-        return {v.name: (v.name,) for v in self.outputs}
+        return {o.name: (i.name,) for i, o in zip(self.inputs, self.outputs, strict=True)}
 
     def f(self, t, x, u, p):
         return u

@@ -16,6 +16,7 @@ SYSTEMS = {
     "bicycle": "h2loop.systems.bicycle",
     "conveyor": "h2loop.systems.conveyor",
     "reformer": "h2loop.systems.reformer",
+    "ethanol_bicycle": "h2loop.systems.ethanol_bicycle",
 }
 
 

@@ -1,0 +1,129 @@
+"""The ethanol-to-wheel chain in one plant: reformer → condenser → PrOx → buffer → PEM stack → bicycle.
+
+``build(params)`` (parameter set ``ethanol_bicycle``, chain spec) connects, with :func:`h2loop.connect`::
+
+    feed (totaliser) → reformer (σ tubes of garcia2012) → outlet (totaliser) → condenser → prox → buffer
+    buffer.H2 pressure, CO pressure → stack (reformate feed) → converter → motor → bike   (models.ebike)
+    stack.hydrogen uptake → buffer;   buffer.pressure → condenser;   motor, bike → wheel (shaft meter)
+
+and two controllers: the 1 s :class:`~h2loop.controllers.chain_supervisor.ChainSupervisor` (PrOx air, purge,
+buffer-pressure PI cascaded onto structure 1 of the reformer, assist derate) and the bicycle's 10 ms
+:class:`~h2loop.controllers.pas_pi.PasPI` with the derate. The plant starts at the steady state of chain spec
+§6 (:mod:`.ethanol_bicycle_init`); the default grade is the spec's staircase repeated (:func:`staircase`).
+The system definition does not fix a solver: the scenario chooses it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..controllers.chain_supervisor import ChainSupervisor
+from ..controllers.decentralized import DecentralizedPI, Loop
+from ..controllers.pas_pi import PasPI
+from ..core.composite import connect
+from ..core.declare import bind, make
+from ..core.signal import Constant, Steps
+from ..core.variable import Variable
+from ..models.buffer import Buffer
+from ..models.condenser import Condenser
+from ..models.ebike import COMPONENTS as EBIKE
+from ..models.ebike import CONNECTIONS as EBIKE_CONNECTIONS
+from ..models.ebike import NAMES as EBIKE_NAMES
+from ..models.prox import Prox
+from ..models.reformer_bundle import ReformerBundle
+from ..models.stack import PemStack
+from ..models.streams import SPECIES
+from ..models.totaliser import ShaftMeter, Totaliser
+from .base import System
+from .ethanol_bicycle_init import steady_chain, tube
+from .ethanol_bicycle_report import OVERVIEW, summarize, with_columns
+
+__all__ = ["build", "plant", "controllers", "staircase", "NAMES", "LOGGED"]
+
+NAMES = {**EBIKE_NAMES, "feed.ethanol feed": "ethanol feed", "feed.water feed": "water feed",
+         "feed.ethanol used": "ethanol used", "feed.water used": "water used",
+         "outlet.H2 produced": "H2 produced", "prox.H2 oxidised": "H2 oxidised", "prox.air flow": "air to PrOx",
+         "prox.lambda": "PrOx lambda", "prox.CO dry": "PrOx CO", "buffer.pressure": "buffer pressure",
+         "buffer.H2 inventory": "buffer H2", "buffer.H2 purged": "H2 purged", "buffer.H2 consumed": "H2 consumed",
+         "buffer.CO": "anode CO", "buffer.H2 fraction": "anode H2 fraction", "buffer.H2O fraction":
+         "anode H2O fraction", "buffer.H2 pressure": "anode H2 pressure", "buffer.purge opening": "purge opening",
+         "stack.hydrogen uptake": "stack H2", "wheel.energy": "wheel energy",
+         **{f"reformer.{s}": f"reformer {s}" for s in SPECIES}}
+"""Public names: the trajectory's column labels of chain spec §11."""
+LOGGED = ("reformer H2", "reformer CO", "reformer CO2", "reformer CH4", "reformer EtOH", "reformer AcH",
+          "buffer pressure", "anode H2O fraction", "stack voltage")
+"""What the engine logs (the controllers' measurements); every other output is evaluated afterwards."""
+
+
+def _connections():
+    out = [("feed.ethanol feed out", "reformer.F_E"), ("feed.water feed out", "reformer.F_W")]
+    for s in SPECIES:
+        out += [(f"reformer.{s}", f"outlet.{s}"), (f"outlet.{s} out", f"condenser.{s}"),
+                (f"condenser.{s}", f"prox.{s}"), (f"prox.{s}", f"buffer.{s}")]
+    out += [("buffer.pressure", "condenser.pressure"), ("stack.hydrogen uptake", "buffer.stack uptake"),
+            ("buffer.H2 pressure", "stack.H2 pressure"), ("buffer.CO pressure", "stack.CO pressure"),
+            ("motor.electromagnetic torque", "wheel.electromagnetic torque"),
+            ("motor.friction torque", "wheel.friction torque"), ("bike.wheel speed", "wheel.angular speed")]
+    return out + list(EBIKE_CONNECTIONS)
+
+
+def plant(params, steady=None, logged=LOGGED):
+    """The connected chain (module docstring), the reformer started at ``steady`` (default :func:`steady_chain`)."""
+    steady = steady_chain(params) if steady is None else steady
+    parts = {
+        "feed": Totaliser([(("ethanol feed", "mol/s"), ("ethanol used", "mol")),
+                           (("water feed", "mol/s"), ("water used", "mol"))]),
+        "reformer": ReformerBundle(tube(params), params["plant.reformer.scale"], steady["reformer state"]),
+        "outlet": Totaliser([((s, "mol/s"), (f"{s} produced", "mol")) for s in SPECIES]),
+        "condenser": make(Condenser, params, "plant.condenser"),
+        "prox": make(Prox, params, "plant.prox"),
+        "buffer": make(Buffer, params, "plant.buffer"),
+        "stack": PemStack(bind(PemStack.declaration("reformate"), params, "plant.stack"), feed="reformate"),
+    }
+    parts |= {name: make(cls, params, prefix) for name, (cls, prefix) in EBIKE.items() if name != "stack"}
+    parts["wheel"] = ShaftMeter()
+    return connect(parts, _connections(), names=NAMES, logged=logged)
+
+
+def controllers(params, steady=None) -> tuple:
+    """``(ChainSupervisor, PasPI)`` of the chain, bumpless at ``steady`` (default :func:`steady_chain`)."""
+    steady = steady_chain(params) if steady is None else steady
+    sigma = params["plant.reformer.scale"]
+    f_e0, f_w0 = sigma * steady["tube inputs"][0], sigma * steady["tube inputs"][1]
+    f_h2 = float(steady["reformer outlet"][0])
+    cap = sigma * params["controller.buffer.h2_capacity"]
+    lo, hi = params["controller.buffer.h2_limits"]
+    outer = DecentralizedPI([Loop("buffer pressure", "pressure setpoint", Variable("H2 setpoint", "mol/s"),
+                                  params["controller.buffer.kp"], params["controller.buffer.ki"], f_h2,
+                                  lo * cap, hi * cap)], params["controller.chain_sample_time"])
+    flo, fhi = params["controller.reformer.flow_limits"]
+    nom = {n: sigma * params[f"plant.reformer.nominal.{n}"] for n in ("F_E", "F_W")}
+    inner = DecentralizedPI([
+        Loop("reformer H2", "H2 setpoint", Variable("ethanol feed", "mol/s"), params["controller.reformer.kp1"],
+             params["controller.reformer.ki1"], f_e0, flo * nom["F_E"], fhi * nom["F_E"]),
+        Loop("reformer CO", "CO setpoint", Variable("water feed", "mol/s"), params["controller.reformer.kp2"],
+             params["controller.reformer.ki2"], f_w0, flo * nom["F_W"], fhi * nom["F_W"]),
+    ], params["controller.chain_sample_time"])
+    sup = ChainSupervisor(bind(ChainSupervisor.parameters, params, "controller"), outer, inner,
+                          {"air": steady["air"], "purge": 1.0}, params["controller.chain_sample_time"])
+    pas = make(PasPI, params, "controller", sample_time=params["controller.sample_time"], derate="PAS derate")
+    return sup, pas
+
+
+def staircase(periods: int = 30, period: float = 120.0) -> Steps:
+    """The bicycle's 0 / 1.7 / 2.6 % staircase (40 s each) repeated ``periods`` times (chain spec §9)."""
+    times = np.arange(3 * periods) * (period / 3.0)
+    return Steps(times, np.tile([0.0, 0.017, 0.026], periods))
+
+
+def build(params) -> System:
+    """The chain at its §6 steady state, both controllers, the staircase route and the nominal furnaces."""
+    steady = steady_chain(params)
+    chain = plant(params, steady)
+    held = [f"buffer.{s} inventory" for s in SPECIES]
+    initial = {NAMES.get(k, k): float(n) for k, n in zip(held, steady["buffer"], strict=True)}
+    signals = {"grade": staircase()} | {
+        f"reformer.{n}": Constant(float(params[f"plant.reformer.nominal.{n}"])) for n in ("T_in", "T_F1", "T_F2",
+                                                                                          "T_F3")}
+    return System(chain, controllers(params, steady), signals, initial_state=initial, overview=OVERVIEW,
+                  summarize=summarize, postprocess=lambda traj: with_columns(traj, chain, params))
