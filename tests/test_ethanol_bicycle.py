@@ -64,3 +64,29 @@ def test_downstream_atoms_and_hydrogen_ledger_close(ride):
     assert np.all(np.max(np.abs(b["atoms"]), axis=0) <= 1e-12 * scale)
     assert np.max(np.abs(b["H2 ledger"])) <= 1e-12 * b["H2 produced"][-1]
     assert b["H2 produced"][-1] > 0.02
+
+
+def test_supervisor_tick_by_hand():
+    """Oracle: the §5 formulas evaluated by hand at one tick (first tick: integrators 0)."""
+    import jax.numpy as jnp
+
+    from h2loop.systems.ethanol_bicycle import controllers
+
+    s = steady_chain(PS)
+    sup, _ = controllers(PS, s)
+    f = s["reformer outlet"]
+    y = {"reformer H2": f[0] * 1.01, "reformer CO": f[1], "reformer CO2": f[2], "reformer CH4": f[3],
+         "reformer EtOH": f[6], "reformer AcH": f[7], "buffer pressure": 1.4, "anode H2O fraction": 0.1}
+    out, _ = sup.step(0.0, {k: jnp.asarray(v) for k, v in y.items()}, {}, sup.init(sup.params), sup.params)
+    air = 2.5 * f[1] / 0.42
+    inert = f[1] + f[2] + f[3] + f[6] + f[7] + 0.79 * air
+    u_ratio = inert / (0.62 * 0.9 * 0.02 * (1.4 - 1.01325))
+    f_e0, f_w0 = 1.6 * s["tube inputs"][0], 1.6 * s["tube inputs"][1]
+    h2_ref = f[0] + 6.3e-3 * (2.0 - 1.4)
+    e_ff = h2_ref / (f[0] / f_e0)
+    f_e = e_ff + 0.020 * (h2_ref - y["reformer H2"])
+    f_w = e_ff * f_w0 / f_e0 - 3.2 * (0.0209703 * y["reformer H2"] - f[1])
+    want = {"air to PrOx": air, "purge opening": min(u_ratio, 1.0), "H2 setpoint": h2_ref, "ethanol feed": f_e,
+            "water feed": f_w, "PAS derate": 0.5}
+    for k, v in want.items():
+        assert float(out[k]) == pytest.approx(v, rel=1e-12), k
