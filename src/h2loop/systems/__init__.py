@@ -16,6 +16,7 @@ SYSTEMS = {
     "bicycle": "h2loop.systems.bicycle",
     "conveyor": "h2loop.systems.conveyor",
     "reformer": "h2loop.systems.reformer",
+    "hybrid_bicycle": "h2loop.systems.hybrid_bicycle",
 }
 
 

@@ -1,0 +1,116 @@
+"""The fuel-cell + battery hybrid bicycle of parameter set ``hybrid_bicycle`` (reference spec hybrid.md).
+
+``build(params)`` connects the seven components of :mod:`h2loop.models.hybrid` and three controllers, stepped
+in this order every tick (hybrid.md §1): the route (:class:`~h2loop.controllers.route.RouteSchedule`, grade at
+the measured distance), the energy manager (:class:`~h2loop.controllers.ems.EnergyManager` with the strategy
+``controller.ems.kind``, every ``controller.ems.sample_time``) and the motor controller
+(:class:`~h2loop.controllers.pas_bus.PasBus`). Every key is bound (:meth:`System.values_for`), the stack's
+parameters both into the plant and into the energy manager's copy of the polarisation.
+
+``postprocess`` adds every component output and ``motor shaft power [W]`` = ``(K_b i_a⁺ − B_1 ω) ω``; the
+summary (:mod:`.hybrid_metrics`) is over the ticks up to the finish tick, the first with ``x_n ≥ L`` (the
+trajectory itself runs to ``simulation.duration``, t_max).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..controllers.ems import EMS_PARAMETERS, EnergyManager
+from ..controllers.ems_ecms import Ecms
+from ..controllers.ems_follower import Follower
+from ..controllers.ems_fuzzy import FuzzyEms
+from ..controllers.ems_thermostat import Thermostat
+from ..controllers.fuzzy import MamdaniFIS
+from ..controllers.pas_bus import PasBus
+from ..controllers.route import RouteSchedule
+from ..core.declare import Binding, bind, make
+from ..core.trajectory import Trajectory
+from ..io.route_file import reference_route
+from ..models import pem_stack
+from ..models.hybrid import COMPONENTS, hybrid_bicycle
+from ..models.stack import STACK_PARAMETERS
+from ..sim.outputs import output_columns
+from .base import System
+from .hybrid_metrics import metrics
+
+__all__ = ["build", "binding", "strategy", "with_outputs", "finish", "summarize", "OVERVIEW", "FIS_FILE"]
+
+OVERVIEW = ("speed [m/s]", "distance [m]", "grade [-]", "battery SOC [-]", "bus voltage [V]", "stack power [W]",
+            "battery power [W]", "motor power [W]", "hydrogen used [mol]")
+FIS_FILE = "hybrid_ems.fis"
+"""The fuzzy energy manager's rule base, shipped with the parameter sets."""
+
+
+def strategy(kind: str, params=None):
+    """The strategy object of ``controller.ems.kind``."""
+    if kind == "thermostat":
+        return Thermostat()
+    if kind == "follower":
+        return Follower()
+    if kind == "fuzzy":
+        from .. import params as registry
+
+        return FuzzyEms(MamdaniFIS.from_fis(registry.path(FIS_FILE)))
+    if kind == "ecms":
+        grid = int(params["controller.ems.grid"]) if params is not None else 100
+        return Ecms(grid=grid, cell_voltage=pem_stack.cell_voltage_rhs)
+    from ..core.errors import ParameterError
+
+    raise ParameterError("controller.ems.kind", kind, "one of 'thermostat', 'follower', 'fuzzy', 'ecms'")
+
+
+def binding() -> Binding:
+    """Keys → leaves of the plant (tree 0), route (1), energy manager (2) and motor controller (3)."""
+    parts = [(0, (name,), prefix, cls.parameters) for name, (cls, prefix) in COMPONENTS.items()]
+    return Binding.of(parts + [(2, (), "controller", EMS_PARAMETERS), (2, ("stack",), "plant.stack", STACK_PARAMETERS),
+                               (3, (), "controller", PasBus.parameters)])
+
+
+def build(params) -> System:
+    """The hybrid bicycle on the route ``controller.route`` (``controller.route_laps`` times)."""
+    plant = hybrid_bicycle(params)
+    route = reference_route(params["controller.route"], int(params["controller.route_laps"]))
+    ts = float(params["controller.sample_time"])
+    rs = RouteSchedule(route.distance, route.grade, sample_time=ts)
+    ems_params = bind(EMS_PARAMETERS, params, "controller")
+    ems_params["stack"] = dict(plant.components["stack"].params)
+    ems = EnergyManager(ems_params, strategy(params["controller.ems.kind"], params), pem_stack.cell_voltage_rhs,
+                        sample_time=float(params["controller.ems.sample_time"]))
+    pas = make(PasBus, params, "controller", sample_time=ts, mode=params["controller.pas.mode"])
+    length = route.length
+
+    def post(traj):
+        return with_outputs(traj, plant)
+
+    options = {"ts": ts, "te": ems.sample_time, "ramp_limit": float(params["controller.ems.ramp_up"]),
+               "v_ref": float(params["controller.speed_reference"])}
+
+    def summary(traj):
+        p_idle = 0.0 if params["controller.ems.kind"] == "thermostat" else float(ems.init(ems.params)[1])
+        return summarize(traj, plant, length, p_initial=p_idle, **options)
+
+    return System(plant, (rs, ems, pas), {}, overview=OVERVIEW, summarize=summary, postprocess=post,
+                  binding=binding())
+
+
+def with_outputs(traj: Trajectory, plant, params=None) -> Trajectory:
+    """``traj`` with every component output and the motor shaft power added."""
+    cols = dict(traj.columns)
+    for label, col in output_columns(plant, cols, params).items():
+        cols.setdefault(label, col)
+    cols["motor shaft power [W]"] = (cols["electromagnetic torque [N m]"] - cols["friction torque [N m]"]) * \
+        cols["wheel speed [rad/s]"]
+    return Trajectory(cols, traj.status, dict(traj.meta))
+
+
+def finish(cols, length: float) -> dict:
+    """The columns cut at the finish tick, the first sample with ``x_n ≥ L`` (all of them if none)."""
+    done = np.nonzero(np.asarray(cols["distance [m]"]) >= length)[0]
+    return cols if not done.size else {k: np.asarray(v)[: done[0] + 1] for k, v in cols.items()}
+
+
+def summarize(traj, plant, length: float, **options) -> dict:
+    """:func:`~h2loop.systems.hybrid_metrics.metrics` of one run as plain numbers (``options`` as there)."""
+    return {k: (float(v) if not isinstance(v, bool | str) else v)
+            for k, v in metrics(finish(traj.columns, length), plant.params, length, **options).items()}
