@@ -1,0 +1,124 @@
+"""The hybrid bicycle system (systems.hybrid_bicycle): energy closure, trajectory columns, distance-indexed
+signals, the pedelec rules and the rating metrics (reference spec hybrid.md §4, §6, §7, §10)."""
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from h2loop import params, sim, systems
+from h2loop.controllers.route import RouteSchedule
+from h2loop.core import Scenario, SolverOptions
+from h2loop.core.signal import Constant, Steps
+from h2loop.io.route_file import read_route, reference_route
+from h2loop.models import LinearPlant
+from h2loop.systems import hybrid_bicycle as hy
+from h2loop.systems.hybrid_metrics import _rating
+
+PS = params.load("hybrid_bicycle")
+COLUMNS = ("time [s]", "distance [m]", "speed [m/s]", "grade [-]", "battery SOC [-]", "battery current [A]",
+           "battery power [W]", "bus voltage [V]", "stack power [W]", "motor power [W]", "stack energy [J]",
+           "battery energy [J]", "hydrogen used [mol]")
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    s = systems.build(PS.with_overrides({"plant.stack.cells": 25.0}))
+    tr = sim.simulate(s.plant, s.controllers, Scenario(4.0, {}, solver=SolverOptions("rk4", 1e-3)))
+    return s, s.postprocess(tr)
+
+
+def test_energy_closure_and_columns(short_run):
+    """Oracle: the energy closure of hybrid.md §7, exact pointwise by bus eq. (1):
+    E_fc + E_bch = E_md + (1 − η_fc) E_fc + E_bl, residual ≤ 1e-9 (RK4); battery energy = E_bch − E_bl;
+    the issue's trajectory columns by their exact labels."""
+    s, tr = short_run
+    for label in COLUMNS:
+        assert label in tr.columns, label
+    summ = s.summarize(tr)
+    assert summ["energy balance residual [-]"] <= 1e-9
+    assert summ["stack energy [J]"] > 300.0 and summ["motor energy [J]"] > 300.0
+    np.testing.assert_allclose(tr["battery energy [J]"], tr["battery chemical energy [J]"] -
+                               tr["battery loss energy [J]"], rtol=1e-12, atol=1e-9)
+    # bus power balance at every logged sample: η_fc P_fc + P_b = V_bus I_md
+    np.testing.assert_allclose(0.95 * tr["stack power [W]"] + tr["battery power [W]"], tr["motor power [W]"],
+                               rtol=1e-12, atol=1e-9)
+
+
+def test_route_by_distance_equals_time_steps_at_constant_speed():
+    """Oracle: at constant speed v the distance-indexed grade G(x) equals the time staircase with switch times
+    x_i / v (hybrid.md §6.1: the time rule of core/signal.py applied to distance)."""
+    v = 2.5
+    route = reference_route("hung2020_staircase")
+    plant = LinearPlant([[0.0]], [[1.0]], states=[("distance", "m")], inputs=[("speed", "m/s")])
+    rs = RouteSchedule(route.distance, route.grade, sample_time=0.5)
+    times = list(route.distance[:-1] / v)
+    scen = Scenario(500.0, {"speed": Constant(v), "time grade": Steps(times, list(route.grade))},
+                    solver=SolverOptions("rk4", 0.5))
+    tr = sim.simulate(plant, rs, scen)
+    t = tr["time [s]"]
+    inside = t < route.length / v - 1e-9
+    np.testing.assert_array_equal(tr["grade [-]"][inside], tr["time grade [-]"][inside])
+    assert np.all(tr["grade [-]"][~inside] == 0.0)  # past the last row: G = 0
+
+
+def test_shipped_route_files_equal_the_reference_routes():
+    """Oracle: hybrid.md §6.4 rows (the CSV files under scenarios/routes/ are the same numbers)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "scenarios" / "routes"
+    for name in ("hung2020_staircase", "hung2020_hills"):
+        a, b = read_route(root / f"{name}.csv"), reference_route(name)
+        np.testing.assert_array_equal(a.distance, b.distance)
+        np.testing.assert_array_equal(a.elevation, b.elevation)
+    assert reference_route("hung2020_hills", 4).length == 9120.0
+    np.testing.assert_allclose(reference_route("hung2020_staircase").grade, [0.0, 0.017, 0.026], rtol=1e-12)
+
+
+def test_design_binding_reaches_plant_and_energy_manager():
+    """Oracle: the binding contract: one key, one value, in every tree that reads it (the stack's cells in the
+    plant and in the energy manager's polarisation)."""
+    s = systems.build(PS)
+    pp, cps = s.values_for({"plant.stack.cells": 22.0, "controller.ems.ramp_up": 30.0})
+    assert float(pp["stack"]["cells"]) == 22.0 and float(cps[1]["stack"]["cells"]) == 22.0
+    assert float(cps[1]["ramp_up"]) == 30.0
+
+
+def test_pedelec_taper_and_bus_current_limit():
+    """Oracle: hybrid.md §4 by hand: the taper c(v) = (v_2 − v)/(v_2 − v_1) between 22 and 25 km/h, no assist
+    from 25 km/h; at d_lim,bus the quasi-steady bus current d i_a/η_md equals I_lim."""
+    s = systems.build(PS.with_overrides({"controller.pas.cutoff": True, "controller.speed_control": False}))
+    pas = s.controllers[2]
+    p = pas.params
+    y = {"speed": 6.5, "crank angle": 0.0, "bus voltage": 38.0, "stack power": 300.0}
+    state = (jnp.asarray(20.0), jnp.asarray(0.0))  # filtered torque high: full assist level
+    out, _ = pas.step(0.0, y, {}, state, p)
+    c = (6.9444 - 6.5) / (6.9444 - 6.1111)
+    d_lim, d_bus = pas.limits(6.5, 38.0, 300.0, p)
+    assert float(out["converter ratio"]) == pytest.approx(min(c * 1.0, float(d_lim), float(d_bus)), rel=1e-12)
+    out, _ = pas.step(0.0, {**y, "speed": 7.0}, {}, state, p)
+    assert float(out["converter ratio"]) == 0.0
+    i_lim = min(30.0, 5 * 8.0 + 0.95 * 300.0 / 38.0)
+    kw = 0.9 * 6.5 / 0.34
+    i_a = (float(d_bus) * 38.0 - kw) / 0.5
+    assert float(d_bus) * i_a / 0.95 == pytest.approx(i_lim, rel=1e-12)
+
+
+def test_rating_metrics_by_hand():
+    """Oracle: hand counts: 3 of 5 samples above 250 W → 0.03 s; whole-run mean flagged for a short run;
+    θ_1 = (1 − e^{−T_s/τ_th}) (i/I_r)² after one sample."""
+    cols = {"motor shaft power [W]": np.array([100.0, 260.0, 300.0, 251.0, 10.0]),
+            "armature current [A]": np.array([13.713, 0.0, 0.0, 0.0, 0.0]),
+            "converter ratio [-]": np.array([0.0, 0.5, 0.5, 0.0, 0.0]),
+            "speed [m/s]": np.array([1.0, 2.0, 3.0, 4.0, 5.0])}
+    out = _rating(cols, 0.01)
+    assert out["time above rating [s]"] == pytest.approx(0.03)
+    assert out["P_30 whole-run mean"] and out["P_30 [W]"] == pytest.approx(np.mean(cols["motor shaft power [W]"]))
+    assert out["winding heating proxy max [-]"] == pytest.approx(1 - np.exp(-0.01 / 900.0), rel=1e-12)
+    assert out["max assisted speed [m/s]"] == 3.0
+
+
+def test_finish_tick_cuts_the_summary():
+    """Oracle: hybrid.md §1: the run ends at the first tick with x_n ≥ L."""
+    cols = {"distance [m]": np.array([0.0, 5.0, 10.0, 12.0]), "time [s]": np.arange(4.0)}
+    cut = hy.finish(cols, 10.0)
+    assert list(cut["time [s]"]) == [0.0, 1.0, 2.0]
