@@ -13,8 +13,8 @@ place of the stack voltage, and three additions. Every sample ``t_n``:
 
 ``mode = "ratio"`` (assist factor, the R200 cycle): current target ``i* = c(v) s r_a τ̄/(γ K_b)`` (motor torque =
 ``r_a`` × mean rider wheel torque) and ``d_n = max(0, min((K_b ω + R_a i*)/V_bus, u_max, d_lim, d_lim,bus))``; no
-PI. The speed reference is the ``speed reference`` signal when the scenario (or a route) gives one, else the
-``speed_reference`` parameter.
+PI. The speed reference is the ``speed reference`` signal when the scenario (or a route) gives one (a NaN value
+means none), else the ``speed_reference`` parameter.
 """
 
 from __future__ import annotations
@@ -112,7 +112,9 @@ class PasBus(AbstractController):
         s = jnp.clip(tau_bar / p["full_assist_torque"], 0.0, 1.0)
         taper = jnp.clip((p["cutoff_speed"] - v) / (p["cutoff_speed"] - p["taper_speed"]), 0.0, 1.0)
         c = jnp.where(p["cutoff"] > 0.5, taper, 1.0)
-        v_ref = jnp.asarray(r["speed reference"] if "speed reference" in r else p["speed_reference"], dtype=float)
+        v_ref = jnp.asarray(p["speed_reference"], dtype=float)
+        if "speed reference" in r:  # a signal (NaN: not given, the parameter holds)
+            v_ref = jnp.where(jnp.isnan(r["speed reference"]), v_ref, r["speed reference"])
         v_bus = y["bus voltage"]
         d_lim, d_bus = self.limits(v, v_bus, y["stack power"], p)
         if self.mode == "ratio":

@@ -7,7 +7,7 @@ Format::
     [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
     cells = 40
     [signals.grade]                # replaces the system's default signal of that name
-    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear
+    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear | table (a file column)
     times = [0.0, 40.0, 80.0]
     values = [0.0, 0.017, 0.026]
     [initial]                      # initial states by name
@@ -194,11 +194,11 @@ def load_scenario(path, overrides: dict | None = None) -> ScenarioSpec:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(f"{path.name} is not valid TOML: {e}") from None
-    return scenario_from_dict(apply_overrides(data, overrides or {}), source=text, name=path.name)
+    return scenario_from_dict(apply_overrides(data, overrides or {}), source=text, name=path.name, base=path.parent)
 
 
-def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> ScenarioSpec:
-    """Validate the parsed contents of a scenario file."""
+def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", base=None) -> ScenarioSpec:
+    """Validate the parsed contents of a scenario file (``base``: its folder, for files it names)."""
     for key in data:
         if key not in _TOP:
             raise UnknownNameError("top-level key", key, _TOP)
@@ -231,6 +231,11 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
     for sig_name, body in (data.get("signals") or {}).items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
+        if body.get("kind") == "table":  # a column of a CSV/Parquet file (io/table_signal.py)
+            from .table_signal import table_signal
+
+            signals[sig_name] = table_signal(sig_name, body, base)
+            continue
         try:
             signals[sig_name] = _signal(sig_name, SignalSection.model_validate(body))
         except pydantic.ValidationError as e:

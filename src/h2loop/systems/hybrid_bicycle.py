@@ -7,9 +7,10 @@ the measured distance), the energy manager (:class:`~h2loop.controllers.ems.Ener
 (:class:`~h2loop.controllers.pas_bus.PasBus`). Every key is bound (:meth:`System.values_for`), the stack's
 parameters both into the plant and into the energy manager's copy of the polarisation.
 
-``postprocess`` adds every component output and ``motor shaft power [W]`` = ``(K_b i_a⁺ − B_1 ω) ω``; the
-summary (:mod:`.hybrid_metrics`) is over the ticks up to the finish tick, the first with ``x_n ≥ L`` (the
-trajectory itself runs to ``simulation.duration``, t_max).
+A scenario may give ``[signals."speed reference"]`` (any kind, e.g. ``table``) instead of the constant
+``controller.speed_reference``. ``postprocess`` adds every component output and ``motor shaft power [W]`` =
+``(K_b i_a⁺ − B_1 ω) ω``; the summary (:mod:`.hybrid_metrics`) is over the ticks up to the finish tick, the
+first with ``x_n ≥ L`` (the trajectory itself runs to ``simulation.duration``, t_max).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from ..controllers.fuzzy import MamdaniFIS
 from ..controllers.pas_bus import PasBus
 from ..controllers.route import RouteSchedule
 from ..core.declare import Binding, bind, make
+from ..core.signal import Constant
 from ..core.trajectory import Trajectory
 from ..io.route_file import reference_route
 from ..models import pem_stack
@@ -90,7 +92,8 @@ def build(params) -> System:
         p_idle = 0.0 if params["controller.ems.kind"] == "thermostat" else float(ems.init(ems.params)[1])
         return summarize(traj, plant, length, p_initial=p_idle, **options)
 
-    return System(plant, (rs, ems, pas), {}, overview=OVERVIEW, summarize=summary, postprocess=post,
+    signals = {"speed reference": Constant(float("nan"))}  # NaN: the controller.speed_reference key holds
+    return System(plant, (rs, ems, pas), signals, overview=OVERVIEW, summarize=summary, postprocess=post,
                   binding=binding())
 
 
