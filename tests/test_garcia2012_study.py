@@ -1,6 +1,7 @@
 """The garcia2012 study in quick mode (structure 1, short horizons): files, Table 2, delay, claims."""
 
 import csv
+from pathlib import Path
 
 import pytest
 
@@ -69,6 +70,21 @@ def test_optimisation_tuner_does_not_worsen_simc(result):
     assert o["evaluations"] <= 15
     assert o["cost"] <= o["cost SIMC"]
     assert "J optimised" in (result["dir"] / "report.md").read_text()
+
+
+def test_report_page_shows_every_declared_figure(result, tmp_path):
+    """Oracle: the figures the study declares (``garcia2012_figures.declared_figures(quick=True)``), each
+    decoded by headless chromium in the page (naturalWidth > 0); the page's text has no raw Markdown, nan
+    or -0.0 %."""
+    from h2loop.studies import garcia2012_figures
+    from h2loop.studies.index import write_index
+    from page_check import assert_readable, probe
+
+    r = result
+    declared = garcia2012_figures.declared_figures(quick=True)
+    assert set(declared) == {Path(f).name for f in r["figures"]}
+    seen = probe(write_index(r["dir"].parent, {"garcia2012": r}), tmp_path)
+    assert_readable(seen, declared)
 
 
 @pytest.mark.slow

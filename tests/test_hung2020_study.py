@@ -88,6 +88,21 @@ def test_scenario_files_validate_with_overrides(name):
         io.load_scenario(SCENARIOS / f"{name}.toml", {"plant.stack.fuel_pressure": 0.0})
 
 
+def test_report_page_shows_every_declared_figure(quick, tmp_path):
+    """Oracle: the figures the study declares (``hung2020_figures.declared_figures(quick=True)``), each
+    decoded by headless chromium in the page (naturalWidth > 0); the page's text has no raw Markdown, nan
+    or -0.0 %."""
+    from h2loop.studies import hung2020_figures
+    from h2loop.studies.index import write_index
+    from page_check import assert_readable, probe
+
+    out, res, _ = quick
+    declared = hung2020_figures.declared_figures(quick=True)
+    assert set(declared) == {Path(f).name for f in res["figures"]}
+    seen = probe(write_index(out, {"hung2020": res}), tmp_path)
+    assert_readable(seen, declared)
+
+
 @pytest.mark.slow
 def test_full_reproduction(tmp_path):
     """Oracle: spec section 6 reference values (independent implementation) inside the full study, and the
@@ -95,7 +110,7 @@ def test_full_reproduction(tmp_path):
     within 7 %)."""
     res = hung2020.reproduce(tmp_path, quick=False)
     text = (tmp_path / "hung2020" / "report.md").read_text()
-    assert "Reference values of the specification" in text
+    assert "Reference values of an independent implementation" in text
     rows = {r.quantity: r for r in res["rows"]}
     for q in ("stack power with control, grade 1.7 %", "stack power with control, grade 2.6 %",
               "speed drop without control, grade 1.7 %", "speed drop without control, grade 2.6 %"):

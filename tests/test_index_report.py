@@ -6,16 +6,16 @@ Oracles: the page's own data (the comparison CSV it was built from) and chromium
 """
 
 import csv
-import re
-import shutil
+import math
 import subprocess
 
 import matplotlib.pyplot as plt
 import pytest
 
 from h2loop.io.markdown import markdown_to_html
-from h2loop.studies.comparison import Row, write_comparison
+from h2loop.studies.comparison import Row, fmt_change, fmt_number, fmt_percent, summary, write_comparison
 from h2loop.studies.index import deviation_class, write_index
+from page_check import assert_readable, chromium, flags, probe
 
 
 @pytest.fixture()
@@ -30,8 +30,9 @@ def fake_run(tmp_path):
     fig.savefig(d / "fig1.png")
     plt.close(fig)
     (d / "report.md").write_text("# Demo\n\n## Physical consistency\n\n- a **finding** with `code`\n\n"
-                                 "| a | b |\n|---|---|\n| 1 | 2 |\n\n![Figure 1: a line](fig1.png)\n")
-    results = {"demo_study": {"title": "Demo study", "settings": {"parameter set": "x"}, "wall_s": 1.0}}
+                                 "| a | b |\n|---|---|\n| 1 | 2 |\n\n## Figures\n\n- ![Figure 1: a line](fig1.png)\n")
+    results = {"demo_study": {"title": "Demo study", "settings": {"parameter set": "x"}, "wall_s": 1.0,
+                              "captions": {"fig1.png": "Figure 1: a line"}}}
     return tmp_path, write_index(tmp_path, results, wall=2.0)
 
 
@@ -47,36 +48,50 @@ def test_page_is_self_contained_and_coloured(fake_run):
     assert deviation_class(0.049) == "ok" and deviation_class(-0.19) == "near" and deviation_class(None) == "na"
 
 
-def test_markdown_subset():
-    h = markdown_to_html("## T\n\ntext *it* **b**\n\n- x\n- y\n\n```\na<b\n```\n")
-    assert "<h2>T</h2>" in h and "<em>it</em>" in h and "<li>y</li>" in h and "a&lt;b" in h
+def test_markdown_is_commonmark_with_tables_and_figures():
+    """Oracle: CommonMark (emphasis, lists, code, escaping of raw HTML) plus pipe tables; an image alone in its
+    paragraph or list item becomes a figure with its alt text as caption, nothing of the Markdown left."""
+    h = markdown_to_html("## T\n\ntext *it* **b**\n\n- x\n- ![cap *a*](f.png)\n\n```\na<b\n```\n\n"
+                         "| a | b |\n|---|---|\n| 1 | 2 |\n\n<script>x</script>\n", shift=1)
+    assert "<h3>T</h3>" in h and "<em>it</em>" in h and "<strong>b</strong>" in h and "a&lt;b" in h
+    assert '<figure><img src="f.png" alt="cap a"><figcaption>cap <em>a</em></figcaption></figure>' in h
+    assert "<td>2</td>" in h and "<script>" not in h and "![" not in h and "](" not in h
 
 
-def _chromium():
-    return shutil.which("chromium") or shutil.which("chromium-browser")
+def test_numbers_for_readers():
+    """Oracle: 4 significant digits by hand; never nan or a negative zero."""
+    values = (1123.60022801, 10.1890791548, 0.006389999999, 1.34e-4, 3.1e6, 145384.0, -2.7027, 0.0, None, math.nan)
+    assert [fmt_number(v) for v in values] == ["1124", "10.19", "0.00639", "1.34e-4", "3.1e6", "145400", "-2.703",
+                                               "0", "", "–"]
+    assert fmt_number(145384.0, 6) == "145384" and fmt_number(10.7, 6) == "10.7"
+    assert fmt_percent(-1.997889714e-10) == "0.0 %" and fmt_percent(0.0200094) == "+2.0 %"
+    assert fmt_percent(None) == "" and fmt_change(-0.0004, 3) == "0.000 %" and fmt_change(math.nan) == "–"
+
+
+def test_summary_counts_and_causes():
+    """Oracle: counting by hand: 1 row within 5 %, 2 within 20 %, 2 beyond 20 % with their causes."""
+    rows = [Row("a", "W", 100.0, 101.0, "T1"), Row("b", "W", 100.0, 110.0, "T1"),
+            Row("c", "W", 100.0, 200.0, "T1", cause="inconsistent"), Row("d", "W", 100.0, None, "T1",
+                                                                           cause="not run"),
+            Row("e", "%", 100.0, 100.0, "T1", cause="definition"), Row("f", "-", None, 3.0, "T1")]
+    text = summary(rows)
+    assert text.startswith("Of 4 published numbers, 1 are reproduced within 5 % and 2 within 20 %; the other 2:")
+    assert "1 because the published number contradicts" in text and "1 because not run" in text
+    assert "1 rows hold by definition" in text and "1 further rows" in text
+    quick = summary(rows, quick=True)
+    assert "1 because the reduced run" in quick and "contradicts" not in quick
 
 
 def test_headless_browser_renders_tables_and_images(fake_run, tmp_path):
-    exe = _chromium()
-    if exe is None:
-        pytest.skip("Debian's chromium is not installed (apt-get install chromium): the browser check is skipped")
+    """Oracle: chromium's screenshot and DOM: the one declared figure decoded, three tables, readable text."""
+    exe = chromium()
     out, index = fake_run
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             f"--user-data-dir={tmp_path / 'profile'}"]
     shot = tmp_path / "shot.png"
-    subprocess.run([exe, *flags, f"--screenshot={shot}", "--window-size=1200,2000", index.as_uri()],
+    subprocess.run([exe, *flags(tmp_path), f"--screenshot={shot}", "--window-size=1200,2000", index.as_uri()],
                    capture_output=True, timeout=120, check=True)
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 10_000
-    # the DOM after the browser parsed and laid out the page, with a script reading the decoded images
-    probe = tmp_path / "probe.html"
-    probe.write_text(index.read_text().replace(
-        "</body>", "<script>window.onload=()=>{const i=[...document.images];document.title="
-        "'IMAGES '+i.length+' '+i.filter(x=>x.complete&&x.naturalWidth>0).length+' TABLES '+"
-        "document.querySelectorAll('table').length;}</script></body>"))
-    dom = subprocess.run([exe, *flags, "--virtual-time-budget=5000", "--dump-dom", probe.as_uri()],
-                         capture_output=True, text=True, timeout=120, check=True).stdout
-    m = re.search(r"<title>IMAGES (\d+) (\d+) TABLES (\d+)</title>", dom)
-    assert m, dom[:500]
-    n_img, n_ok, n_tab = map(int, m.groups())
-    assert n_img == 1 and n_ok == 1 and n_tab >= 3
+    seen = probe(index, tmp_path)
+    assert len(seen["images"]) == 1 and seen["tables"] >= 3
+    assert_readable(seen, {"fig1.png": "Figure 1: a line"})
+    assert ("Of 2 published numbers, 1 are reproduced within 5 % and 1 within 20 %; the other 1: 1 not yet "
+            "explained") in seen["text"]

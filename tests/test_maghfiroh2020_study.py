@@ -6,6 +6,7 @@ small ISE cost; LQR lowest ISE); the Pareto definition (no design dominates a fr
 """
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -72,6 +73,21 @@ def test_pareto_mask_definition():
     e = np.array([1.0, 2.0, 3.0, 2.5, 1.5])
     s = np.array([5.0, 3.0, 1.0, 3.5, 5.0])
     assert pareto_mask(e, s).tolist() == [True, True, True, False, False]
+
+
+def test_report_page_shows_every_declared_figure(result, tmp_path):
+    """Oracle: the figures the study declares (``maghfiroh2020_figures.declared_figures(quick=True)``), each
+    decoded by headless chromium in the page (naturalWidth > 0); the page's text has no raw Markdown, nan
+    or -0.0 %."""
+    from h2loop.studies import maghfiroh2020_figures
+    from h2loop.studies.index import write_index
+    from page_check import assert_readable, probe
+
+    d, r, _ = result
+    declared = maghfiroh2020_figures.declared_figures(quick=True)
+    assert set(declared) == {Path(f).name for f in r["figures"]}
+    seen = probe(write_index(d.parent, {"maghfiroh2020": r}), tmp_path)
+    assert_readable(seen, declared)
 
 
 @pytest.mark.slow

@@ -1,28 +1,58 @@
-"""A small Markdown-to-HTML renderer for h2loop's own reports.
+"""Markdown to HTML for h2loop's reports, by markdown-it-py (CommonMark with pipe tables).
 
-It covers exactly what the study reports use — headings, paragraphs, bullet lists, pipe tables, fenced code,
-images, ``**bold**``, ``*italic*`` and ``inline code`` — so the HTML report needs no extra dependency. It is not a
-general Markdown implementation.
+Two additions to the plain rendering, both for the report page: an image that stands alone in its paragraph
+becomes a ``<figure>`` with its alt text as the caption, and images are rendered by a callback (the page embeds
+the PNG as base64); headings can be demoted to nest a report inside a page. Raw HTML in the source is escaped,
+not passed through.
 """
 
 from __future__ import annotations
 
 import html
-import re
+
+from markdown_it import MarkdownIt
 
 __all__ = ["markdown_to_html"]
 
 
-def _inline(text: str) -> str:
-    text = html.escape(text, quote=False)
-    text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
-    text = re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", text)
-    text = re.sub(r"(?<![\w*])\*([^*\s][^*]*)\*(?![\w*])", r"<em>\1</em>", text)
-    return text
+def _plain_image(src: str, alt: str) -> str:
+    return f'<img src="{html.escape(src)}" alt="{html.escape(alt)}">'
 
 
-def _row(line: str) -> list[str]:
-    return [c.strip() for c in line.strip().strip("|").split("|")]
+def _parser(image, shift: int) -> MarkdownIt:
+    md = MarkdownIt("commonmark", {"html": False}).enable("table")
+
+    def render_image(self, tokens, idx, options, env):
+        tok = tokens[idx]
+        alt = self.renderInlineAsText(tok.children or [], options, env)
+        img = image(tok.attrGet("src") or "", alt)
+        if tok.meta.get("figure"):
+            caption = md.renderInline(tok.content or alt)
+            return f"<figure>{img}<figcaption>{caption}</figcaption></figure>\n"
+        return img
+
+    def heading(self, tokens, idx, options, env):
+        tok = tokens[idx]
+        level = min(int(tok.tag[1]) + shift, 6)
+        return f"<h{level}>" if tok.nesting == 1 else f"</h{level}>\n"
+
+    md.add_render_rule("image", render_image)
+    if shift:
+        md.add_render_rule("heading_open", heading)
+        md.add_render_rule("heading_close", heading)
+    return md
+
+
+def _mark_figures(tokens) -> None:
+    """An image alone in a paragraph (or in a list item's paragraph) renders as a figure, not inside ``<p>``."""
+    for i in range(len(tokens) - 2):
+        opening, inline, closing = tokens[i:i + 3]
+        if opening.type != "paragraph_open" or closing.type != "paragraph_close" or inline.type != "inline":
+            continue
+        kids = [c for c in inline.children or [] if not (c.type == "text" and not c.content.strip())]
+        if len(kids) == 1 and kids[0].type == "image":
+            kids[0].meta["figure"] = True
+            opening.hidden = closing.hidden = True
 
 
 def markdown_to_html(md: str, image=None, shift: int = 0) -> str:
@@ -30,58 +60,7 @@ def markdown_to_html(md: str, image=None, shift: int = 0) -> str:
 
     ``shift`` demotes every heading by that many levels (to nest a report inside a page).
     """
-    image = image or (lambda src, alt: f'<img src="{html.escape(src)}" alt="{html.escape(alt)}">')
-    out, lines, i = [], md.splitlines(), 0
-    while i < len(lines):
-        line = lines[i]
-        if line.startswith("```"):
-            j = i + 1
-            while j < len(lines) and not lines[j].startswith("```"):
-                j += 1
-            out.append("<pre><code>" + html.escape("\n".join(lines[i + 1:j])) + "</code></pre>")
-            i = j + 1
-            continue
-        m = re.match(r"^(#{1,6})\s+(.*)", line)
-        if m:
-            n = min(len(m.group(1)) + shift, 6)
-            out.append(f"<h{n}>{_inline(m.group(2))}</h{n}>")
-            i += 1
-            continue
-        m = re.match(r"^!\[([^\]]*)\]\(([^)]+)\)\s*$", line.strip())
-        if m:
-            out.append(f"<figure>{image(m.group(2), m.group(1))}<figcaption>{_inline(m.group(1))}"
-                       "</figcaption></figure>")
-            i += 1
-            continue
-        if line.lstrip().startswith("|") and i + 1 < len(lines) and re.match(r"^\s*\|[\s:|-]+\|\s*$",
-                                                                            lines[i + 1]):
-            head = _row(line)
-            body = []
-            i += 2
-            while i < len(lines) and lines[i].lstrip().startswith("|"):
-                body.append(_row(lines[i]))
-                i += 1
-            out.append("<table><thead><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in head) + "</tr></thead>"
-                       "<tbody>" + "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>"
-                                           for r in body) + "</tbody></table>")
-            continue
-        if re.match(r"^\s*[-*]\s+", line):
-            items = []
-            while i < len(lines) and re.match(r"^\s*[-*]\s+", lines[i]):
-                items.append(re.sub(r"^\s*[-*]\s+", "", lines[i]))
-                i += 1
-                while i < len(lines) and lines[i].startswith("  ") and lines[i].strip():
-                    items[-1] += " " + lines[i].strip()
-                    i += 1
-            out.append("<ul>" + "".join(f"<li>{_inline(t)}</li>" for t in items) + "</ul>")
-            continue
-        if not line.strip():
-            i += 1
-            continue
-        para = [line]
-        i += 1
-        while i < len(lines) and lines[i].strip() and not re.match(r"^(#|```|\s*[-*]\s|\s*\||!\[)", lines[i]):
-            para.append(lines[i])
-            i += 1
-        out.append("<p>" + _inline(" ".join(p.strip() for p in para)) + "</p>")
-    return "\n".join(out)
+    parser = _parser(image or _plain_image, shift)
+    tokens = parser.parse(md)
+    _mark_figures(tokens)
+    return parser.renderer.render(tokens, parser.options, {})

@@ -1,7 +1,7 @@
 """Study garcia2012: decentralised PI control of the three-stage ethanol steam reformer (seed 003).
 
 García, Serra, Llorca, Riera (2012), "Design of linear controllers applied to an ethanol steam reformer for
-PEM fuel cell applications", on the model of the reference specification ``reformer.md`` (parameter set
+PEM fuel cell applications", on the model of docs/models/reformer.md (parameter set
 ``garcia2012``): Table 2 and the 11 s delay; the steady-state gains, RGA, CN and MRI of all 30 pairings
 (§11 finite-difference definition); ZN (reaction curve) and SIMC tuning from simulated steps; the five
 structures of Table 1 with Table 3's gains and with h2loop's gains on the published set-point scenarios
@@ -29,7 +29,7 @@ from . import garcia2012_optimise as opt
 from . import garcia2012_runs as runs
 from .comparison import load_published, markdown_table, write_comparison
 from .garcia2012_markdown import report_text
-from .garcia2012_report import claims, rows
+from .garcia2012_report import CAUSES, claims, rows
 from .start import begin
 
 __all__ = ["reproduce", "STUDY"]
@@ -229,7 +229,8 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     table = rows(res, published)
     write_comparison(out / "comparison.csv", table)
     res["claims"] = claims(res)
-    write_text(out / "report.md", report_text(res, markdown_table(table), [Path(f).name for f in figures]))
+    captions = {Path(f).name: figs.FIGURES[Path(f).name] for f in figures}
+    write_text(out / "report.md", report_text(res, markdown_table(table), captions))
     wall = time.perf_counter() - t_start
     res["wall time [s]"] = wall
     write_json(_jsonable(res), out / "summary.json")
@@ -240,6 +241,9 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
                      "nodes per stage": ctx.plant.nodes, "quick": quick},
         "rows": table,
         "figures": [str(f) for f in figures],
+        "captions": captions,
+        "causes": CAUSES,
+        "quick": quick,
         "wall_s": wall,
         "results": res,
         "report": str(out / "report.md"),

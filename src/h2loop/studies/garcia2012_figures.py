@@ -1,4 +1,5 @@
-"""Figures 1-6 of García et al. (2012) regenerated on the spec model (matplotlib, PNG)."""
+"""Figures 1-6 of García et al. (2012) regenerated on the study's reformer model (matplotlib, PNG);
+:data:`FIGURES` declares every file the study writes, with the caption the report page shows under it."""
 
 from __future__ import annotations
 
@@ -10,7 +11,32 @@ import numpy as np  # noqa: E402
 
 from ..io.atomic import atomic_path  # noqa: E402
 
-__all__ = ["outputs_figure", "inputs_figure", "op_figure"]
+__all__ = ["outputs_figure", "inputs_figure", "op_figure", "FIGURES", "declared_figures"]
+
+_RUNS = "with the published gains of Table 3 (solid) and h2loop's SIMC gains (dashed); dotted: the references"
+FIGURES = {
+    "fig1_structure1_outputs.png": "Fig. 1: structure 1 (F_E → F_H2, F_W → F_CO), outlet F_H2 (top) and F_CO "
+                                   f"(bottom) for a +10 % CO reference step at 50 s and +10 % H2 at 400 s, {_RUNS} "
+                                   "(reduced run: shorter horizon and earlier steps).",
+    "fig2_structure1_inputs.png": "Fig. 2: structure 1, the manipulated ethanol and water feeds F_E and F_W in % of "
+                                  "nominal during the changes of Fig. 1, Table 3 gains (solid) and SIMC gains "
+                                  "(dashed).",
+    "fig3_structure2_outputs.png": "Fig. 3: structure 2 (F_E → F_H2, T_F2 → F_CO), F_H2 and F_CO for +1 % CO at "
+                                   f"500 s and +1 % H2 at 7200 s, {_RUNS}.",
+    "fig4_structure3_outputs.png": "Fig. 4: structure 3 (F_W → F_H2, T_F2 → F_CO), F_H2 and F_CO for +10 % CO at "
+                                   f"50 s and +5 % H2 at 4000 s (not reachable on this model), {_RUNS}.",
+    "fig5_op_h2.png": "Fig. 5: structure 1 with Table 3 gains started from the nominal point and from OP1-OP4 "
+                      "(one input 10 % above nominal): F_H2 divided by its initial value (reduced run: nominal and "
+                      "OP1 only).",
+    "fig6_op_co.png": "Fig. 6: as Fig. 5, for F_CO divided by its initial value.",
+}
+"""Every figure the study writes (file name → caption), in the order of the report."""
+
+
+def declared_figures(quick: bool = False) -> dict:
+    """The figures ``reproduce(quick=quick)`` writes: quick runs structure 1 only (no Figs. 3 and 4)."""
+    skip = {"fig3_structure2_outputs.png", "fig4_structure3_outputs.png"} if quick else set()
+    return {k: v for k, v in FIGURES.items() if k not in skip}
 
 
 def _save(fig, path):

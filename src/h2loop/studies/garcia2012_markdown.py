@@ -8,6 +8,7 @@ import numpy as np
 
 from ..analysis import condition_number, mri, rga
 from ..systems import reformer as ref
+from .comparison import fmt_change
 from .garcia2012_report import _status
 
 __all__ = ["report_text"]
@@ -19,6 +20,19 @@ def _f(x, spec=".3g"):
     if isinstance(x, float) and math.isnan(x):
         return "not settled"
     return format(x, spec)
+
+
+def _ov(x) -> str:
+    """An overshoot in % (never ``-0.0 %``)."""
+    if x is None or math.isnan(x):
+        return "–"
+    return f"{0.0 if abs(x) < 0.05 else x:.1f} %"
+
+
+def _gain_units(name: str) -> str:
+    """Units of a loop's (Kp; Ki) when the input ``name`` drives a flow in mol/s (docs/studies/garcia2012.md §4)."""
+    u = "(mol/s)/(mol/s)" if name.startswith("F") else "K/(mol/s)"
+    return f"{u}; {u}/s"
 
 
 def _optimised(res) -> list[str]:
@@ -46,22 +60,22 @@ def _optimised(res) -> list[str]:
         g = ", ".join(f"{x:.3g}" for x in o["gains"])
         L.append(
             f"| {s} | {g} | {o['cost SIMC']:.4g} | {o['cost']:.4g} | {o['evaluations']} | "
-            f"{_f(m['CO change']['settling [s]'], '.0f')} | {m['CO change']['overshoot [%]']:.1f} % | "
-            f"{_f(m['H2 change']['settling [s]'], '.0f')} | {m['H2 change']['overshoot [%]']:.1f} % |"
+            f"{_f(m['CO change']['settling [s]'], '.0f')} | {_ov(m['CO change']['overshoot [%]'])} | "
+            f"{_f(m['H2 change']['settling [s]'], '.0f')} | {_ov(m['H2 change']['overshoot [%]'])} |"
         )
     return L
 
 
-def report_text(res, comparison_md: str, figure_names) -> str:
-    """report.md of the study."""
+def report_text(res, comparison_md: str, captions: dict) -> str:
+    """report.md of the study; ``captions``: file name → caption of each figure written."""
     L = [
         "# garcia2012: decentralised PI control of an ethanol steam reformer",
         "",
         "García, Serra, Llorca, Riera (2012), *Design of linear controllers applied to an ethanol steam "
-        "reformer for PEM fuel cell applications*, reproduced on the model of the reference specification "
-        "(`reformer.md`; parameter set `garcia2012`, 15 nodes per stage, 285 states). The paper's own model "
-        "constants are not public: the specification is calibrated to Table 2, the 11 s delay and the H2 "
-        "optimum in T_F,S2, so closed-loop numbers are this model's, not García's."
+        "reformer for PEM fuel cell applications*, reproduced on the model of docs/models/reformer.md "
+        "(parameter set `garcia2012`, 15 nodes per stage, 285 states). The paper's own model "
+        "constants are not public: the model is calibrated to Table 2, the 11 s delay and the H2 "
+        "optimum in T_F2 (docs/studies/garcia2012.md §1), so closed-loop numbers are this model's, not García's."
         + (" **Quick mode**: structure 1 only, short horizons." if res["quick"] else ""),
         "",
         "## Published versus reproduced",
@@ -86,7 +100,8 @@ def report_text(res, comparison_md: str, figure_names) -> str:
     G10 = np.asarray(res["G_10pct"])[:, :2]
     L += [
         "",
-        "Large-signal flow block (+10 % forward steps of F_E, F_W; spec §11: [[0.8217, 0.1070], "
+        "Large-signal flow block (+10 % forward steps of F_E, F_W; reference values in "
+        "docs/studies/garcia2012.md §2: [[0.8217, 0.1070], "
         f"[2.5135, −1.1071]], λ11 = 0.772, CN = 6.84): [[{G10[0, 0]:.4f}, {G10[0, 1]:.4f}], "
         f"[{G10[1, 0]:.4f}, {G10[1, 1]:.4f}]], λ11 = {rga(G10)[0, 0]:.3f}, CN = {condition_number(G10):.3g}, "
         f"MRI = {mri(G10):.3g}.",
@@ -106,17 +121,17 @@ def report_text(res, comparison_md: str, figure_names) -> str:
         )
     L += [
         "",
-        "## Tuning (FOPDT of simulated +1 % steps; gains in absolute SI units, parallel form)",
+        "## Tuning (FOPDT of simulated +1 % steps; PI gains in absolute units, parallel form)",
         "",
         "ZN: Ziegler-Nichols reaction curve (tangent fit), as the paper's Z-N rows. SIMC: Skogestad's rule "
         "on the "
         "least-squares FOPDT with τc = max(2L, T/3); these are the 'h2loop SIMC' gains of the closed loops "
-        "(signs from the gain matrix).",
+        "(signs from the gain matrix). Gains in units of the manipulated input per mol/s of the controlled flow, "
+        "integral gains per second (docs/studies/garcia2012.md §4); the FOPDT gain K is scaled (per unit).",
         "",
-        "| structure | loop | K | L [s] | T [s] (least squares) | ZN Kp | ZN Ki | SIMC Kp | SIMC Ki | Table "
-        "3 Kp | "
-        "Table 3 Ki |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| structure | loop | units of Kp; Ki | K | L [s] | T [s] (least squares) | ZN Kp | ZN Ki | SIMC Kp | "
+        "SIMC Ki | Table 3 Kp | Table 3 Ki |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s, tn in res["tuning"].items():
         pub = res["closed"].get(s, {}).get("Table 3", {}).get("gains")
@@ -130,7 +145,8 @@ def report_text(res, comparison_md: str, figure_names) -> str:
                 else "fit failed | | "
             )
             L.append(
-                f"| {s} | {lp['input']}→{lp['output']} | {fk} | {_f(zn and zn.kp)} | {_f(zn and zn.ki)} | "
+                f"| {s} | {lp['input']}→{lp['output']} | {_gain_units(lp['input'])} | {fk} | "
+                f"{_f(zn and zn.kp)} | {_f(zn and zn.ki)} | "
                 f"{_f(sm and sm.kp)} | {_f(sm and sm.ki)} | {_f(pub and pub[2 * k - 2])} | "
                 f"{_f(pub and pub[2 * k - 1])} |"
             )
@@ -141,7 +157,8 @@ def report_text(res, comparison_md: str, figure_names) -> str:
         "",
         "Settling: both outputs within 2 % of the change (relative to the references) for good; overshoot "
         "in % "
-        "of the change; moves in % of nominal at the end of each window ('lim': at the actuator limit).",
+        "of the change; moves in % of nominal at the end of each window ('lim': at the actuator limit); gains "
+        "in the units of the tuning table.",
         "",
         "| structure | gains | Kp1, Ki1, Kp2, Ki2 | CO change: settling | overshoot | H2 change: settling | "
         "overshoot | final moves | status |",
@@ -150,18 +167,18 @@ def report_text(res, comparison_md: str, figure_names) -> str:
     for s, byg in res["closed"].items():
         for label, m in byg.items():
             mv = ", ".join(
-                f"{n} {v:+.1f} %{' lim' if m['H2 change']['saturated'][n] else ''}"
+                f"{n} {fmt_change(v)}{' lim' if m['H2 change']['saturated'][n] else ''}"
                 for n, v in m["H2 change"]["moves [%]"].items()
             )
             g = ", ".join(f"{x:.3g}" for x in m["gains"])
             L.append(
                 f"| {s} | {label} | {g} | {_f(m['CO change']['settling [s]'], '.0f')} | "
-                f"{m['CO change']['overshoot [%]']:.1f} % | {_f(m['H2 change']['settling [s]'], '.0f')} | "
-                f"{m['H2 change']['overshoot [%]']:.1f} % | {mv} | {_status(res, s)} |"
+                f"{_ov(m['CO change']['overshoot [%]'])} | {_f(m['H2 change']['settling [s]'], '.0f')} | "
+                f"{_ov(m['H2 change']['overshoot [%]'])} | {mv} | {_status(res, s)} |"
             )
     L += [
         "",
-        "## Reachability on this model (steady state, actuator limits of spec §15)",
+        "## Reachability on this model (steady state, actuator limits of docs/studies/garcia2012.md §4)",
         "",
         "| structure | target (H2, CO) | inputs | steady moves needed | small-signal estimate | within "
         "limits |",
@@ -169,10 +186,10 @@ def report_text(res, comparison_md: str, figure_names) -> str:
     ]
     for s, rr in res["reach"].items():
         for label, r in rr.items():
-            mv = ", ".join(f"{m:+.2f} %" for m in r["moves [%]"]) if r["converged"] else "no steady solution"
-            lin = ", ".join(f"{m:+.1f} %" for m in r["linear moves [%]"])
+            mv = ", ".join(fmt_change(m, 2) for m in r["moves [%]"]) if r["converged"] else "no steady solution"
+            lin = ", ".join(fmt_change(m) for m in r["linear moves [%]"])
             L.append(
-                f"| {s} | {label}: {r['d_H2 [%]']:+.0f} %, {r['d_CO [%]']:+.0f} % | "
+                f"| {s} | {label}: {fmt_change(r['d_H2 [%]'], 0)}, {fmt_change(r['d_CO [%]'], 0)} | "
                 f"{', '.join(r['inputs'])} | "
                 f"{mv} | {lin} | {'yes' if r['within_limits'] else 'no'} |"
             )
@@ -194,8 +211,8 @@ def report_text(res, comparison_md: str, figure_names) -> str:
     for s, d in res["disturbance"].items():
         for n, v in d.items():
             L.append(
-                f"| {s} | {n} | {v['peak F_H2 [%]']:+.3f} % | {v['peak F_CO [%]']:+.3f} % | "
-                f"{v['end F_H2 [%]']:+.3f} % | {v['end F_CO [%]']:+.3f} % |"
+                f"| {s} | {n} | {fmt_change(v['peak F_H2 [%]'], 3)} | {fmt_change(v['peak F_CO [%]'], 3)} | "
+                f"{fmt_change(v['end F_H2 [%]'], 3)} | {fmt_change(v['end F_CO [%]'], 3)} |"
             )
     L += [
         "",
@@ -206,27 +223,28 @@ def report_text(res, comparison_md: str, figure_names) -> str:
     ]
     for k, m in res["ops"].items():
         L.append(
-            f"| {k} | {_f(m['CO change']['settling [s]'], '.0f')} | {m['CO change']['overshoot [%]']:.1f} % "
-            f"| "
-            f"{_f(m['H2 change']['settling [s]'], '.0f')} | {m['H2 change']['overshoot [%]']:.1f} % |"
+            f"| {k} | {_f(m['CO change']['settling [s]'], '.0f')} | {_ov(m['CO change']['overshoot [%]'])} "
+            f"| {_f(m['H2 change']['settling [s]'], '.0f')} | {_ov(m['H2 change']['overshoot [%]'])} |"
         )
     L += ["", "## The paper's claims", "", "| claim | verdict | evidence |", "|---|---|---|"]
     L += [f"| {a} | {b} | {c} |" for a, b, c in res["claims"]]
-    L += ["", "## Figures", ""] + [f"- ![{n}]({n})" for n in figure_names]
+    L += ["", "## Figures", ""]
+    for name, caption in captions.items():
+        L += [f"![{caption}]({name})", ""]
     L += [
         "",
         "## Deviations and why",
         "",
         "- Structure 1's moves differ from Fig. 2 (F_W rises instead of falling): in this model F_CO is set "
         "by "
-        "the WGS equilibrium of stage 3 and rises 2.4 % per % of ethanol (spec §11, weakness 1), so more "
+        "the WGS equilibrium of stage 3 and rises 2.4 % per % of ethanol (docs/studies/garcia2012.md §3 and "
+        "§5), so more "
         "water is needed to hold CO down while ethanol raises H2.",
         "- Structures 3-5: the published targets need input moves beyond the actuator limits here (table "
         "above); "
         "they are reported as not reachable, with the saturated moves.",
-        "- Table 3's temperature-loop gains (1e4-1e6) are read in absolute SI units (K per mol/s) as spec "
-        "§15 "
-        "says; the paper does not state its units.",
+        "- Table 3's temperature-loop gains (1e4-1e6) are read in absolute units (K per mol/s, integral gains "
+        "per second; docs/studies/garcia2012.md §4); the paper does not state its units.",
         "",
     ]
     return "\n".join(L)

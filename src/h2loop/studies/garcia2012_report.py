@@ -6,7 +6,16 @@ import math
 
 from .comparison import Row
 
-__all__ = ["rows", "claims"]
+__all__ = ["rows", "claims", "CAUSES"]
+
+CAUSES = {
+    "wgs": "CO follows the water-gas-shift equilibrium on this model (gain 2.4 to ethanol; "
+           "docs/studies/garcia2012.md §5)",
+    "garbled": "the paper's text for them is garbled (docs/studies/garcia2012.md §3)",
+    "bound": "the paper gives a bound ('more than 2000 s'), not a value",
+}
+"""The study's own causes of deviation (with :data:`h2loop.studies.comparison.CAUSES`)."""
+_DOC = "docs/studies/garcia2012.md"
 
 
 def _get(d, *keys):
@@ -43,20 +52,56 @@ def _status(res, s):
     return f"not reachable: needs {_moves(r['inputs'], r['moves [%]'])} (limits {lim})"
 
 
+def _structure_rows(add, res, closed) -> None:
+    """The rows of structures 2-5 (settling, input moves) and Table 3's Z-N gains, through ``add``."""
+    quick_note = "not run in quick mode"
+    add("s2_settling", _settle(_get(closed, 2, "Table 3")), "" if 2 in closed else quick_note,
+        "bound" if 2 in closed else "")
+    for s, keys in (
+        (2, (("s2_move_FE", "F_E"), ("s2_move_TF2", "T_F2"))),
+        (3, (("s3_move_FW", "F_W"), ("s3_move_TF2", "T_F2"))),
+        (4, (("s4_move_Tin", "T_in"), ("s4_move_TF2", "T_F2"))),
+        (5, (("s5_move_TF1", "T_F1"), ("s5_move_TF2", "T_F2"))),
+    ):
+        for key, n in keys:
+            note = _status(res, s)
+            sat = _get(closed, s, "Table 3", "H2 change", "saturated", n)
+            reachable = res["reach"][s]["published"]["within_limits"]
+            add(
+                key,
+                _get(closed, s, "Table 3", "H2 change", "moves [%]", n),
+                (quick_note + "; " if s not in closed else ("at its limit; " if sat else "")) + note,
+                "" if s not in closed else ("unreachable" if not reachable else "garbled" if s == 2 else ""),
+            )
+    for s in (2, 5):
+        for k, (gk, attr) in enumerate((("kp1", "kp"), ("ki1", "ki"), ("kp2", "kp"), ("ki2", "ki"))):
+            zn = _get(res["tuning"], s, f"loop{1 + k // 2}", "zn")
+            add(
+                f"s{s}_zn_{gk}",
+                None if zn is None else getattr(zn, attr),
+                "h2loop ZN reaction curve (tangent FOPDT of a simulated +1 % step)"
+                if zn is not None
+                else quick_note,
+                "tuning" if zn is not None else "",
+            )
+
+
 def rows(res, pub) -> list[Row]:
     """Published numbers next to h2loop's (``published`` from ``garcia2012_published.toml``)."""
     out = []
 
-    def add(key, value, note=""):
+    def add(key, value, note="", cause=""):
         p = pub[key]
+        value = None if value is None else float(value)
         out.append(
             Row(
                 p["quantity"],
                 p["unit"],
                 p["value"],
-                None if value is None else float(value),
+                value,
                 p["source"],
                 "; ".join(x for x in (p.get("note", ""), note) if x),
+                "not run" if value is None and not cause else cause,
             )
         )
 
@@ -73,34 +118,11 @@ def rows(res, pub) -> list[Row]:
         add(
             key,
             _get(closed, 1, "Table 3", "H2 change", "moves [%]", n),
-            "final move after both changes; spec §11: CO follows WGS equilibrium here (gain 2.4 to F_E)",
+            f"final move after both changes; CO follows the water-gas-shift equilibrium here (gain 2.4 to "
+            f"F_E; {_DOC} §3)",
+            "wgs",
         )
-    quick_note = "not run in quick mode"
-    add("s2_settling", _settle(_get(closed, 2, "Table 3")), "" if 2 in closed else quick_note)
-    for s, keys in (
-        (2, (("s2_move_FE", "F_E"), ("s2_move_TF2", "T_F2"))),
-        (3, (("s3_move_FW", "F_W"), ("s3_move_TF2", "T_F2"))),
-        (4, (("s4_move_Tin", "T_in"), ("s4_move_TF2", "T_F2"))),
-        (5, (("s5_move_TF1", "T_F1"), ("s5_move_TF2", "T_F2"))),
-    ):
-        for key, n in keys:
-            note = _status(res, s)
-            sat = _get(closed, s, "Table 3", "H2 change", "saturated", n)
-            add(
-                key,
-                _get(closed, s, "Table 3", "H2 change", "moves [%]", n),
-                (quick_note + "; " if s not in closed else ("at its limit; " if sat else "")) + note,
-            )
-    for s in (2, 5):
-        for k, (gk, attr) in enumerate((("kp1", "kp"), ("ki1", "ki"), ("kp2", "kp"), ("ki2", "ki"))):
-            zn = _get(res["tuning"], s, f"loop{1 + k // 2}", "zn")
-            add(
-                f"s{s}_zn_{gk}",
-                None if zn is None else getattr(zn, attr),
-                "h2loop ZN reaction curve (tangent FOPDT of a simulated +1 % step)"
-                if zn is not None
-                else quick_note,
-            )
+    _structure_rows(add, res, closed)
     for s, v in res["structures"].items():
         out.append(
             Row(
@@ -108,8 +130,9 @@ def rows(res, pub) -> list[Row]:
                 "-",
                 None,
                 v["CN"],
-                "spec §11",
-                f"lambda11 = {v['lambda11']:.3f}, CN = {v['CN']:.3g}, MRI = {v['MRI']:.3g}",
+                "Table 1",
+                f"lambda11 = {v['lambda11']:.3f}, CN = {v['CN']:.3g}, MRI = {v['MRI']:.3g}; the model's reference "
+                f"values: {_DOC} §2",
             )
         )
     return out
@@ -180,7 +203,7 @@ def claims(res) -> list[tuple[str, str, str]]:
             (
                 "Structure 1 needs F_E +17 % and F_W −6 % (Fig. 2)",
                 "refuted" if abs(m["F_W"] + 6) > 3 else "confirmed",
-                f"F_E {m['F_E']:+.1f} %, F_W {m['F_W']:+.1f} % (spec §11: CO is near WGS equilibrium here)",
+                f"F_E {m['F_E']:+.1f} %, F_W {m['F_W']:+.1f} % (CO is near WGS equilibrium here: {_DOC} §3)",
             )
         )
     ops = res.get("ops", {})

@@ -9,8 +9,9 @@ the paper's scenarios, each family as one vmapped batch (:func:`h2loop.sim.batch
 - Fig. 10: the grade staircase 0 → 1.7 % (40 s) → 2.6 % (80 s), without and with PI speed control.
 
 It writes ``out_dir/hung2020/comparison.csv`` (published numbers from
-``studies/data/hung2020_published.toml``), the figures and ``report.md`` with the spec's reference values
-(section 6) and the physical-consistency findings (:mod:`h2loop.studies.hung2020_consistency`).
+``studies/data/hung2020_published.toml``), the figures and ``report.md`` with the reference values of an
+independent implementation (docs/studies/hung2020.md §3) and the physical-consistency findings
+(:mod:`h2loop.studies.hung2020_consistency`).
 Metrics follow the spec: stack power, flows and speeds are window means of the logged samples, forces and
 speeds ``max`` over the run, distances final values.
 """
@@ -30,8 +31,8 @@ from ..models import pem_stack as pem
 from ..systems import bicycle as bike
 from . import hung2020_consistency as consistency
 from . import hung2020_figures as figs
-from .comparison import load_published, markdown_table, write_comparison
-from .hung2020_rows import comparison_rows, reference_rows
+from .comparison import fmt_number, load_published, markdown_table, write_comparison
+from .hung2020_rows import CAUSES, comparison_rows, reference_rows
 from .start import begin
 
 __all__ = ["reproduce", "Setup", "FULL", "QUICK", "run_all"]
@@ -127,9 +128,10 @@ def _figures(runs, ps, d: Path) -> list[Path]:
     paths.append(figs.fig_rider_mass(tr, lab, d / "fig03_rider_mass.png"))
     for family, first, what in (("cells", 4, "number of cells"), ("pressure", 7, "hydrogen pressure")):
         tr, lab, _ = runs[family]  # Figs. 4-6 and 7-9: stack power, propulsion force, distance and velocity
-        for k, (col, name) in enumerate((("stack power [W]", "power"), ("propulsion force [N]", "force"))):
-            paths.append(figs.fig_time_series(tr, col, lab, d / f"fig{first + k:02d}_{family}_{name}.png",
-                                              f"Fig. {first + k}: {col.split(' [')[0]}, {what}", col))
+        paths.append(figs.fig_time_series(tr, "stack power [W]", lab, d / f"fig{first:02d}_{family}_power.png",
+                                          f"Fig. {first}: stack power, {what}", "stack power [W]"))
+        paths.append(figs.fig_force(tr, lab, d / f"fig{first + 1:02d}_{family}_force.png",
+                                    f"Fig. {first + 1}: propulsion force, {what}"))
         paths.append(figs.fig_motion(tr, lab, d / f"fig{first + 2:02d}_{family}_motion.png",
                                      f"Fig. {first + 2}: {what}"))
     tr, lab, _ = runs["slope"]
@@ -161,7 +163,8 @@ def reproduce(out_dir, quick: bool = False, progress=None) -> dict:
     settings = {"parameter set": ps.name, "solver": "rk4, h = 1 ms, T_s = 10 ms",
                 "duration [s]": setup.duration, "mode": "quick" if quick else "full"}
     return {"title": TITLE, "rows": rows, "figures": paths, "comparison": comp, "report": report,
-            "settings": settings, "wall_s": time.perf_counter() - t0}
+            "captions": {p.name: figs.FIGURES[p.name] for p in paths}, "quick": quick, "settings": settings,
+            "causes": CAUSES, "wall_s": time.perf_counter() - t0}
 
 
 def _contrast(runs, setup):
@@ -187,22 +190,23 @@ def _report(rows, ref, findings, paths, setup, quick) -> str:
         t1, t2 = setup.stages
         lines += [f"*Reduced run ({setup.duration:g} s, stages at {t1:g} / {t2:g} s, "
                   "fewer designs): the numbers below are not the paper's scenario.*", ""]
-    lines += ["Parameter set `hung2020`: the paper's equations (1)-(21) completed by the reference "
-              "specification (every constant tagged P given / T typical / C calibrated / N numerical in "
+    lines += ["Parameter set `hung2020`: the paper's equations (1)-(21) completed as docs/studies/hung2020.md "
+              "describes (every constant tagged P given / T typical / C calibrated / N numerical in "
               "`params/hung2020.toml`). RK4 with h = 1 ms, controller and grade sampled every 10 ms. Stack "
               "power, flows and stage speeds are means over the last 5 s of each stage ([110, 120) s for the "
               "cell and pressure sweeps); forces and velocities are maxima; distances are final values.", "",
               "## Published versus reproduced", "", markdown_table(rows)]
     if ref:
-        lines += ["## Reference values of the specification (section 6)", "",
-                  "An independent implementation of the same model (RK4, 1 ms) against h2loop:", "",
+        lines += ["## Reference values of an independent implementation", "",
+                  "The same model implemented independently (RK4, 1 ms; docs/studies/hung2020.md §3) against "
+                  "h2loop (values to 4 digits; the relative error is computed on the full values):", "",
                   "| case | quantity | reference | h2loop | rel. error |", "|---|---|---|---|---|"]
-        lines += [f"| {c} | {q} | {r:.10g} | {h:.10g} | {e:.1e} |" for c, q, r, h, e in ref]
+        lines += [f"| {c} | {q} | {fmt_number(r)} | {fmt_number(h)} | {e:.1e} |" for c, q, r, h, e in ref]
         lines.append("")
     lines += ["## Physical consistency of the published numbers", ""]
     for f in findings:
         lines += [f, ""]
     lines += ["## Figures", ""]
     for p in paths:
-        lines += [f"![{p.stem}]({p.name})", ""]
+        lines += [f"![{figs.FIGURES[p.name]}]({p.name})", ""]
     return "\n".join(lines)

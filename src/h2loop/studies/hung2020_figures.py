@@ -1,7 +1,8 @@
 """The figures of Hung & Lim (2020) regenerated from h2loop runs: Figs. 3-10 as PNG (matplotlib, Agg).
 
 Each function takes batched trajectories (a leading design axis) and the labels of the designs and writes
-one PNG atomically; it returns the path.
+one PNG atomically; it returns the path. :data:`FIGURES` declares every file the study writes, with the caption
+the report page shows under it.
 """
 
 from __future__ import annotations
@@ -12,7 +13,36 @@ import numpy as np
 
 from ..io.atomic import atomic_path
 
-__all__ = ["fig_rider_mass", "fig_time_series", "fig_motion", "fig_slope", "fig_polarization"]
+__all__ = ["fig_rider_mass", "fig_time_series", "fig_force", "fig_motion", "fig_slope", "fig_polarization",
+           "crank_cycles", "FIGURES", "declared_figures"]
+
+_CELLS = "k = 10, 20, 30 and 40 cells (10 and 40 in the reduced run) at 1.5 bar, flat road, no speed control"
+_PRESSURES = ("hydrogen pressures 1.0 to 3.5 bar (1.0 and 3.5 in the reduced run) at k = 40 cells, flat road, "
+              "no speed control")
+_FORCE = ("The force follows the pedal stroke (|cos θ| of the crank), so it is drawn as its mean over each half "
+          "crank turn, with the range within the turn shaded for the first and last design; panel (b) shows each "
+          "mean minus that of the first design, where curves too close to tell apart in (a) separate.")
+FIGURES = {
+    "fig03_rider_mass.png": "Fig. 3: distance (a) and velocity (b) over time on human power only (motor "
+                            "unpowered), for rider masses 55 to 95 kg with the pedal force scaled by the mass.",
+    "fig04_cells_power.png": f"Fig. 4: stack power over time for {_CELLS}.",
+    "fig05_cells_force.png": f"Fig. 5: propulsion force over time for {_CELLS}. {_FORCE}",
+    "fig06_cells_motion.png": f"Fig. 6: distance (a) and velocity (b) over time for {_CELLS}.",
+    "fig07_pressure_power.png": f"Fig. 7: stack power over time for {_PRESSURES}.",
+    "fig08_pressure_force.png": f"Fig. 8: propulsion force over time for {_PRESSURES}. {_FORCE}",
+    "fig09_pressure_motion.png": f"Fig. 9: distance (a) and velocity (b) over time for {_PRESSURES}.",
+    "fig10_slope.png": "Fig. 10: the grade staircase 0 → 1.7 % (from 40 s) → 2.6 % (from 80 s) without and "
+                       "with PI speed control: grade, velocity, distance, stack power, air and fuel consumption "
+                       "(powers and flows as 1 s running means, which hide the pedalling ripple).",
+    "stack_polarization.png": "The PEM stack of the parameter set (eqs. 15-19): cell voltage (solid) and power "
+                              "density (dashed) against current density at 1.0 and 3.5 bar hydrogen pressure.",
+}
+"""Every figure the study writes (file name → caption), in the order of the report."""
+
+
+def declared_figures(quick: bool = False) -> dict:
+    """The figures ``reproduce(quick=quick)`` writes: the same set in both modes."""
+    return dict(FIGURES)
 
 
 def _plt():
@@ -58,10 +88,51 @@ def fig_time_series(traj, column, labels, path, title, ylabel, ylim=None) -> Pat
     return _save(fig, path)
 
 
+def crank_cycles(t, theta, y):
+    """Per half crank turn (θ from nπ to (n+1)π, one pedal stroke): mid time, mean, min and max of ``y``.
+
+    The last, incomplete turn is left out.
+    """
+    t, theta, y = (np.asarray(a, dtype=float) for a in (t, theta, y))
+    k = np.floor(theta / np.pi).astype(int)
+    segments = np.split(np.arange(t.size), np.flatnonzero(np.diff(k)) + 1)[:-1]
+    segments = [s for s in segments if s.size >= 2]
+    return tuple(np.array([f(s) for s in segments]) for f in (
+        lambda s: 0.5 * (t[s[0]] + t[s[-1]]), lambda s: y[s].mean(), lambda s: y[s].min(),
+        lambda s: y[s].max()))
+
+
+def fig_force(traj, labels, path, title) -> Path:
+    """Propulsion force per half crank turn (Figs. 5, 8): (a) means and ranges, (b) means minus the first's."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.9), layout="constrained")
+    t = traj["time [s]"][0]
+    cycles = [crank_cycles(t, traj["crank angle [rad]"][i], traj["propulsion force [N]"][i])
+              for i in range(len(labels))]
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    t0, m0 = cycles[0][0], cycles[0][1]
+    for i, (lab, (tm, mean, lo, hi)) in enumerate(zip(labels, cycles, strict=True)):
+        c = colors[i % len(colors)]
+        axes[0].plot(tm, mean, color=c, lw=1.3, label=lab)
+        if i in (0, len(labels) - 1):
+            axes[0].fill_between(tm, lo, hi, color=c, alpha=0.15, lw=0)
+        axes[1].plot(tm, mean - np.interp(tm, t0, m0), color=c, lw=1.3, label=lab)
+    axes[0].set_ylabel("propulsion force [N]")
+    axes[0].set_title("(a) mean per half crank turn; shaded: its range", fontsize=10)
+    axes[1].set_ylabel(f"mean force − mean of {labels[0]} [N]")
+    axes[1].set_title(f"(b) difference from {labels[0]}", fontsize=10)
+    for ax in axes:
+        ax.set_xlabel("time [s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    return _save(fig, path)
+
+
 def fig_motion(traj, labels, path, title) -> Path:
     """Distance (a) and velocity (b) over time for every design (Figs. 6, 9)."""
     plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
     _lines(axes[0], traj, "distance [m]", labels, "distance [m]")
     _lines(axes[1], traj, "speed [m/s]", labels, "velocity [m/s]")
     axes[0].set_title("(a) distance of movement")
@@ -77,7 +148,7 @@ def fig_slope(traj, labels, path, title="Fig. 10: slope grade 0 -> 1.7 % -> 2.6 
               ("distance [m]", "distance [m]", 1.0), ("stack power [W]", "stack power [W]", 1.0),
               ("air flow [lpm]", "air consumption [lpm]", 1.0),
               ("hydrogen flow [lpm]", "fuel consumption [lpm]", 1.0)]
-    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
+    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True, layout="constrained")
     t = traj["time [s]"][0]
     for ax, (col, ylabel, scale) in zip(axes.ravel(), panels, strict=True):
         for i, lab in enumerate(labels):

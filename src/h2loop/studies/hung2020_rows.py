@@ -10,7 +10,23 @@ from __future__ import annotations
 from ..models import pem_stack as pem
 from .comparison import Row
 
-__all__ = ["comparison_rows", "reference_rows", "REFERENCE"]
+__all__ = ["comparison_rows", "reference_rows", "REFERENCE", "CAUSES", "CAUSE_OF"]
+
+CAUSES = {
+    "pedal force": "the paper does not say how the pedal force changes with the rider's mass (h2loop assumes "
+                   "F_h = 125 N · M_r / 75 kg, tag C)",
+    "nernst": "pressure acts on this model through the Nernst term only (physical-consistency finding 4)",
+}
+"""The study's own causes of deviation (with :data:`h2loop.studies.comparison.CAUSES`)."""
+CAUSE_OF = {
+    "rider_mass_distance_gain": "pedal force", "rider_mass_velocity_gain": "pedal force",
+    "power_k10": "inconsistent", "power_k30": "inconsistent", "power_gain_k10_k30": "inconsistent",
+    "distance_gain_k30_k40": "inconsistent", "velocity_gain_k30_k40": "inconsistent",
+    "distance_gain_pressure": "nernst", "velocity_gain_pressure": "nernst", "power_p35": "nernst",
+    **{f"{q}_pi_{s}": "inconsistent" for q in ("air", "fuel") for s in ("flat", "g17", "g26")},
+}
+"""Why a published number is not reproduced, by its key: the findings of :mod:`.hung2020_consistency` (1: the
+flows contradict the stated efficiency; 2: the cell-number sweep fits no monotone model), and the causes above."""
 
 REFERENCE = {
     "k = 40, 1.5 bar, flat, no PI": {
@@ -85,8 +101,8 @@ def comparison_rows(runs, pub, ps, setup) -> list[Row]:
         "force_k10": "launch peak limited by the stack voltage of 10 cells",
         "force_k40": "current-limited launch peak (consistency 3)",
         "power_p10": "window mean [110, 120) s", "power_p35": "Nernst term only: +5.6 % (consistency 4)",
-        "speed_drop_g17": "calibration target (spec section 4)", "speed_drop_g26": "calibration target",
-        "power_pi_g17": "calibration target (spec section 4)", "power_pi_g26": "calibration target",
+        "speed_drop_g17": "calibration target (docs/studies/hung2020.md §2)", "speed_drop_g26": "calibration target",
+        "power_pi_g17": "calibration target (docs/studies/hung2020.md §2)", "power_pi_g26": "calibration target",
         "air_pi_flat": "lpm at 55 °C, 1.0 bar, λ = 1 (consistency 1)",
         "fuel_pi_flat": "lpm at 55 °C, 1.5 bar (consistency 1)",
         "nominal_efficiency": "V_cell / 1.253 V at 0.978 A/cm²: defines the nominal point (A_cell, tag C)",
@@ -101,7 +117,7 @@ def comparison_rows(runs, pub, ps, setup) -> list[Row]:
             continue  # a rating, compared in the consistency section
         note = notes.get(key, "") or entry.get("note", "")
         rows.append(Row(entry["quantity"], entry["unit"], float(entry["value"]), val[key], entry["source"],
-                        note))
+                        note, CAUSE_OF.get(key, "")))
     return rows
 
 

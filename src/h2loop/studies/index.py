@@ -1,8 +1,14 @@
 """The main job's report: ``DIR/index.html``, one self-contained page for all studies.
 
-Per study: the published-versus-reproduced table coloured by deviation, the regenerated figures (embedded as
-base64 PNG, so the page needs no network and no other file), the study's own report (with its
+Per study: a one-paragraph summary (how many published numbers are reproduced within 5 % and 20 %, and why the
+others are not), the published-versus-reproduced table coloured by deviation (4 significant digits), every
+figure the study declares with its caption (embedded as base64 PNG, so the page needs no network and no other
+file; a missing one is marked), the study's own report (Markdown rendered by markdown-it-py, with its
 physical-consistency findings) and the run's settings (h2loop version, parameter sets, solver, wall time).
+
+A study's result (what its ``reproduce`` returns) gives ``title``, ``rows`` (:class:`~.comparison.Row`; else
+``comparison.csv`` is read), ``captions`` (figure file → caption), ``causes`` (its own causes of deviation),
+``quick``, ``settings`` and ``wall_s``.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from pathlib import Path
 from .. import __version__
 from ..io.atomic import write_text
 from ..io.markdown import markdown_to_html
+from .comparison import Row, fmt_number, fmt_percent, summary
 
 __all__ = ["write_index", "deviation_class"]
 
@@ -28,7 +35,9 @@ table{border-collapse:collapse;margin:1em 0;font-size:.88em} th,td{border:1px so
 th{background:#f0f3f5} td.num{text-align:right;font-variant-numeric:tabular-nums}
 tr.ok td.dev{background:#d7f2dc} tr.near td.dev{background:#fbf0c4} tr.far td.dev{background:#f7d0cc}
 tr.na td.dev{background:#eee}
-figure{margin:1em 0} figure img{max-width:100%;border:1px solid #ddd} figcaption{font-size:.85em;color:#555}
+figure{margin:1.2em 0} figure img{max-width:100%;border:1px solid #ddd}
+figcaption{font-size:.88em;color:#444;max-width:900px} p.summary{background:#f6f8fa;padding:.6em .8em;
+border-left:4px solid #2a6} .missing{color:#b00;font-weight:bold}
 .legend span{display:inline-block;padding:0 .5em;margin-right:.5em} code{background:#f4f4f4;padding:0 .2em}
 nav a{margin-right:1em} .settings td{font-size:.85em}
 """
@@ -44,54 +53,95 @@ def deviation_class(rel) -> str:
 
 def _img(path: Path, alt: str) -> str:
     data = base64.b64encode(path.read_bytes()).decode()
-    return f'<img src="data:image/png;base64,{data}" alt="{html.escape(alt)}">'
+    return (f'<img src="data:image/png;base64,{data}" alt="{html.escape(alt)}" '
+            f'data-file="{html.escape(path.name)}">')
 
 
-def _comparison_html(path: Path) -> str:
+def _rows_from_csv(path: Path) -> list[Row]:
     with path.open() as f:
-        rows = list(csv.DictReader(f))
+        return [Row(r["quantity"], r["unit"], float(r["published"]) if r["published"] else None,
+                    float(r["reproduced"]) if r["reproduced"] else None, r["source"], r["note"])
+                for r in csv.DictReader(f)]
+
+
+def _comparison_html(rows) -> str:
     out = ['<table class="comparison"><thead><tr><th>quantity</th><th>unit</th><th>published</th>'
            '<th>reproduced</th><th>deviation</th><th>source</th><th>note</th></tr></thead><tbody>']
     for r in rows:
-        rel = float(r["rel_error"]) if r.get("rel_error") else None
-        dev = "" if rel is None else f"{100 * rel:+.1f} %"
-        out.append(f'<tr class="{deviation_class(rel)}"><td>{html.escape(r["quantity"])}</td>'
-                   f'<td>{html.escape(r["unit"])}</td><td class="num">{html.escape(r["published"])}</td>'
-                   f'<td class="num">{html.escape(r["reproduced"])}</td><td class="num dev">{dev}</td>'
-                   f'<td>{html.escape(r["source"])}</td><td>{html.escape(r["note"])}</td></tr>')
+        rel = r.rel_error
+        cells = (html.escape(r.quantity), html.escape(r.unit), fmt_number(r.published, 6), fmt_number(r.reproduced),
+                 fmt_percent(rel), html.escape(r.source), html.escape(r.note))
+        out.append(f'<tr class="{deviation_class(rel)}"><td>{cells[0]}</td><td>{cells[1]}</td>'
+                   f'<td class="num">{cells[2]}</td><td class="num">{cells[3]}</td><td class="num dev">{cells[4]}'
+                   f"</td><td>{cells[5]}</td><td>{cells[6]}</td></tr>")
     out.append("</tbody></table>")
     return "".join(out)
 
 
-def _study_section(out: Path, name: str, result: dict) -> str:
-    d = out / name
-    parts = [f'<section id="{name}"><h2>{html.escape(result.get("title", name))}</h2>']
-    comp = d / "comparison.csv"
-    if comp.is_file():
-        parts.append("<h3>Published versus reproduced</h3>" + _comparison_html(comp))
+def _figures_html(d: Path, captions: dict) -> str:
+    parts = []
+    for name, caption in captions.items():
+        p = d / name
+        img = _img(p, caption) if p.is_file() else f'<p class="missing">missing figure {html.escape(name)}</p>'
+        parts.append(f"<figure>{img}<figcaption>{html.escape(caption)}</figcaption></figure>")
+    return "\n".join(parts)
+
+
+def _settings_html(result: dict) -> str:
     settings = dict(result.get("settings", {}))
     if "wall_s" in result:
         settings["wall time [s]"] = f"{result['wall_s']:.1f}"
-    if settings:
-        parts.append('<h3>Settings of this run</h3><table class="settings"><tbody>' + "".join(
-            f"<tr><td>{html.escape(str(k))}</td><td>{html.escape(str(v))}</td></tr>" for k, v in settings.items())
-            + "</tbody></table>")
+    if not settings:
+        return ""
+    return ('<h3>Settings of this run</h3><table class="settings"><tbody>' + "".join(
+        f"<tr><td>{html.escape(str(k))}</td><td>{html.escape(str(v))}</td></tr>" for k, v in settings.items())
+        + "</tbody></table>")
+
+
+def _study_section(out: Path, name: str, result: dict) -> str:
+    d = out / name
+    comp = d / "comparison.csv"
+    rows = result.get("rows") or (_rows_from_csv(comp) if comp.is_file() else [])
+    parts = [f'<section id="{name}"><h2>{html.escape(result.get("title", name))}</h2>']
+    if rows:
+        text = summary(rows, bool(result.get("quick")), result.get("causes"))
+        parts.append(f'<p class="summary">{html.escape(text)}</p>')
+        parts.append("<h3>Published versus reproduced</h3>" + _comparison_html(rows))
+    captions = result.get("captions", {})
+    if captions:
+        parts.append("<h3>Figures</h3>" + _figures_html(d, captions))
     report = d / "report.md"
     if report.is_file():
         def image(src, alt):
             p = d / src
-            return _img(p, alt) if p.is_file() else f"<em>missing figure {html.escape(src)}</em>"
+            return _img(p, alt) if p.is_file() else f'<span class="missing">missing figure {html.escape(src)}</span>'
 
         parts.append("<h3>Report</h3>" + markdown_to_html(_without_duplicates(report.read_text()), image=image,
                                                            shift=2))
+    parts.append(_settings_html(result))
     parts.append("</section>")
     return "\n".join(parts)
 
 
+def _section(md: str, heading: str):
+    """``(start, end)`` of the ``## heading...`` section of ``md`` (to the next ``## `` or the end), or None."""
+    m = re.search(rf"^## {heading}.*?(?=^## |\Z)", md, flags=re.S | re.M)
+    return None if m is None else m.span()
+
+
 def _without_duplicates(md: str) -> str:
-    """The report without its title and its published-versus-reproduced table (the page shows both)."""
+    """The report without what the page shows itself: its title, the table of its published-versus-reproduced
+    section (its text stays) and its figures section."""
     md = re.sub(r"\A# .*\n", "", md)
-    return re.sub(r"^## Published (versus|against) reproduced.*?(?=^## |\Z)", "", md, flags=re.S | re.M)
+    span = _section(md, "Published (versus|against) reproduced")
+    if span:
+        body = "\n".join(line for line in md[span[0]:span[1]].splitlines()[1:] if not line.lstrip().startswith("|"))
+        keep = f"## Notes on the comparison\n{body}\n" if body.strip() else ""
+        md = md[:span[0]] + keep + md[span[1]:]
+    span = _section(md, "Figures")
+    if span:
+        md = md[:span[0]] + md[span[1]:]
+    return md
 
 
 def write_index(out, results: dict, wall: float | None = None) -> Path:

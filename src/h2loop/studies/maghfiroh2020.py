@@ -26,8 +26,9 @@ from ..models.conveyor import IDENTIFIED_A, IDENTIFIED_B
 from ..sim import simulate
 from ..systems.conveyor import REFERENCE, build
 from . import maghfiroh2020_pareto as pareto
-from .comparison import Row, load_published, markdown_table, write_comparison
-from .maghfiroh2020_report import figure_profiles, report_text
+from .comparison import Row, fmt_number, load_published, markdown_table, write_comparison
+from .maghfiroh2020_figures import FIGURES, figure_profiles
+from .maghfiroh2020_report import CAUSES, cause_of, report_text
 from .start import begin
 
 STUDY = "maghfiroh2020"
@@ -77,7 +78,7 @@ def _rows(res, pub, lqr_info):
 
     def add(key, value, note=""):
         p = pub[key]
-        rows.append(Row(p["quantity"], p["unit"], p["value"], value, p["source"], note))
+        rows.append(Row(p["quantity"], p["unit"], p["value"], value, p["source"], note, cause_of(key)))
 
     for test in TESTS:
         base = res[test]["pid"]
@@ -90,7 +91,7 @@ def _rows(res, pub, lqr_info):
                 add(f"{k}_overshoot", m["LoadOvershoot"], "max |e|/r after the first load")
             add(f"{k}_energy", m["Energy"], "60 s test assumed")
             add(f"{k}_energy_pct", 100 * m["Energy"] / base["Energy"])
-            add(f"{k}_ise", m["ISE per sample"], f"sum over 0.5 s samples; integral {m['ISE']:.4g} rpm^2 s")
+            add(f"{k}_ise", m["ISE per sample"], f"sum over 0.5 s samples; integral {fmt_number(m['ISE'])} rpm² s")
             add(f"{k}_ise_pct", 100 * m["ISE"] / base["ISE"])
         fz = res[test]["fuzzy_pid"]
         add(f"{test}_fuzzy_energy_change", 100 * (fz["Energy"] / base["Energy"] - 1))
@@ -138,5 +139,6 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     settings = {"parameter set": ps.name, "solver": "rk4 (step 0.5 s), controller sample time 0.5 s",
                 "Pareto designs": sum(v["designs"] for v in sweep_info.values()), "quick": quick}
     return {"title": "Maghfiroh et al. (2020): energy-saving DC-motor speed control (PID, LQR, fuzzy-PID)",
-            "rows": rows, "figures": [str(f) for f in figs], "wall_s": wall, "metrics": res,
+            "rows": rows, "figures": [str(f) for f in figs], "wall_s": wall, "metrics": res, "quick": quick,
+            "captions": {f.name: FIGURES[f.name] for f in figs}, "causes": CAUSES,
             "settings": settings, "report": str(out / "report.md"), "comparison": str(out / "comparison.csv")}

@@ -1,49 +1,34 @@
-"""Figures 5-7 and the Markdown report of the maghfiroh2020 study (seed 001)."""
+"""The Markdown report of the maghfiroh2020 study (seed 001); its figures: maghfiroh2020_figures."""
 
 from __future__ import annotations
 
-import numpy as np
+from .comparison import fmt_number
+from .maghfiroh2020_figures import FIGURES, NAMES, TITLES
 
-from ..systems.conveyor import REFERENCE
+__all__ = ["report_text", "claims", "CAUSES", "cause_of"]
 
-__all__ = ["figure_profiles", "report_text", "claims"]
+CAUSES = {
+    "saturation": "on the identified model all three controllers start at the 12 V limit (and stay there at "
+                  "200 rpm), so their ISE, settling and relative energy differ far less than on the hardware",
+    "energy model": "the simulated motor's power grows with the square of its voltage, while the hardware's "
+                    "energies imply losses that hardly depend on speed",
+    "computation delay": "the fuzzy-PID's settling on the hardware includes the Arduino's computation delay "
+                         "(section 3.1), which the simulation does not have",
+}
+"""The study's own causes of deviation (with :data:`h2loop.studies.comparison.CAUSES`)."""
 
-NAMES = {"pid": "PID", "fuzzy_pid": "Hybrid fuzzy-PID", "lqr": "LQR"}
-TITLES = {"nl100": "no-load 100 rpm", "nl200": "no-load 200 rpm", "ld100": "loaded 100 rpm",
-          "ld200": "loaded 200 rpm", "var": "speed variation"}
-COLORS = {"pid": "tab:blue", "fuzzy_pid": "tab:orange", "lqr": "tab:green"}
 
-
-def figure_profiles(trajs, tests, title, path):
-    """Speed, cumulative energy and cumulative ISE profiles (the layout of the paper's Fig. 5-7)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(len(tests), 3, figsize=(12, 3.2 * len(tests)), squeeze=False)
-    for row, test in zip(axes, tests, strict=False):
-        for kind, tr in trajs[test].items():
-            t, y, r = tr.t, tr["speed [rpm]"], tr[REFERENCE]
-            e2 = (r - y) ** 2
-            cum_ise = np.concatenate([[0.0], np.cumsum(0.5 * (e2[1:] + e2[:-1]) * np.diff(t))])
-            row[0].plot(t, y, color=COLORS[kind], label=NAMES[kind])
-            row[1].plot(t, tr["energy [J]"], color=COLORS[kind], label=NAMES[kind])
-            row[2].plot(t, cum_ise, color=COLORS[kind], label=NAMES[kind])
-        row[0].plot(t, r, "k--", lw=0.8, label="set point")
-        row[0].set_ylabel("speed [rpm]")
-        row[1].set_ylabel("energy [J]")
-        row[2].set_ylabel("ISE [rpm² s]")
-        for ax, what in zip(row, ("speed", "energy", "ISE"), strict=False):
-            ax.set_title(f"{TITLES[test]}: {what}", fontsize=9)
-            ax.set_xlabel("time [s]")
-            ax.grid(alpha=0.3)
-        row[0].legend(fontsize=7)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+def cause_of(key: str) -> str:
+    """The cause of a row of ``maghfiroh2020_published.toml`` by its key (the model section of the report)."""
+    if key.startswith("lqr_gain"):
+        return ""
+    if key.endswith(("_pid_energy_pct", "_pid_ise_pct")):
+        return "definition"
+    if key.endswith("_settling") and "fuzzy" in key:
+        return "computation delay"
+    if key.endswith("_energy"):
+        return "energy model"
+    return "saturation"
 
 
 def claims(res) -> list[tuple[str, bool, str]]:
@@ -75,10 +60,9 @@ def _table(res):
         b = res[t]["pid"]
         for k, m in res[t].items():
             pe, pi = 100 * m["Energy"] / b["Energy"], 100 * m["ISE"] / b["ISE"]
-            lines.append(f"| {TITLES[t]} | {NAMES[k]} | {m['RiseTime']:.1f} | {m['SettlingTime']:.1f} | "
-                         f"{m['Overshoot']:.1f} | "
-                         f"{m['LoadOvershoot']:.1f} | {m['Energy']:.1f} | {pe:.2f} | "
-                         f"{m['ISE']:.0f} | {pi:.2f} | {m['IAE']:.0f} | {m['ITAE']:.0f} |")
+            cells = [m["RiseTime"], m["SettlingTime"], m["Overshoot"], m["LoadOvershoot"], m["Energy"], pe,
+                     m["ISE"], pi, m["IAE"], m["ITAE"]]
+            lines.append(f"| {TITLES[t]} | {NAMES[k]} | " + " | ".join(fmt_number(c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -88,6 +72,7 @@ def report_text(res, rows, lqr_info, sweep_info, comparison_md, front) -> str:
     claim_md = "\n".join(f"- **{c}**: {'holds' if ok else 'does not hold'} ({ev})" for c, ok, ev in cl)
     n_front = {k: int(v[0].size) for k, v in front.items()}
     K = lqr_info["K"]
+    figures_md = "\n\n".join(f"![{caption}]({name})" for name, caption in FIGURES.items())
     return f"""# Maghfiroh et al. (2020): PID, LQR and hybrid fuzzy-PID on a DC-motor conveyor
 
 Seed 001, "Hybrid fuzzy-PID like optimal control to reduce energy consumption". The paper's numbers are
@@ -146,8 +131,10 @@ with Σ e_k² over the 0.5 s samples, the % rows use ∫e² dt.
 
 Speed-variation test; designs: PID Kp × Ki grid ({n_front['pid']}), LQR dlqr weights q1 × q2 with R = 1
 ({n_front['lqr']}), fuzzy-PID scalings kp_max × e_scale × p_scale ({n_front['fuzzy_pid']}); wall times
-{', '.join(f"{k} {v['wall_s']:.1f} s" for k, v in sweep_info.items())} (including compilation).
-Figure: `pareto_ise_energy.png`.
+{', '.join(f"{k} {v['wall_s']:.1f} s" for k, v in sweep_info.items())} (including compilation); the
+front is the last figure below. Load overshoot "–": no load in that test.
 
-Figures: `fig5_noload.png`, `fig6_loaded.png`, `fig7_speed_variation.png`, `pareto_ise_energy.png`.
+## Figures
+
+{figures_md}
 """
