@@ -55,7 +55,9 @@ def _status(res, s):
 def _structure_rows(add, res, closed) -> None:
     """The rows of structures 2-5 (settling, input moves) and Table 3's Z-N gains, through ``add``."""
     quick_note = "not run in quick mode"
-    add("s2_settling", _settle(_get(closed, 2, "Table 3")), "" if 2 in closed else quick_note,
+    s2 = _settle(_get(closed, 2, "Table 3"))
+    unsettled = s2 is not None and math.isnan(s2)
+    add("s2_settling", s2, quick_note if 2 not in closed else "did not settle within the run" if unsettled else "",
         "bound" if 2 in closed else "")
     for s, keys in (
         (2, (("s2_move_FE", "F_E"), ("s2_move_TF2", "T_F2"))),
