@@ -8,7 +8,7 @@ import numpy as np
 
 from ..analysis import condition_number, mri, rga
 from ..systems import reformer as ref
-from .comparison import fmt_change
+from .comparison import fmt_change, fmt_number
 from .garcia2012_report import _status
 
 __all__ = ["report_text"]
@@ -116,8 +116,9 @@ def report_text(res, comparison_md: str, captions: dict) -> str:
         s = table1.get(tuple(r["inputs"]), "")
         L.append(
             f"| {r['rank']} | {r['inputs'][0]}→H2, {r['inputs'][1]}→CO | {r['lambda11']:.3f} | "
-            f"{r['rga_number']:.3g} | {r['niederlinski']:.3g} | {r['condition_number']:.3g} | "
-            f"{r['mri']:.3g} | {'yes' if r['viable'] else 'no'} | {s} |"
+            f"{fmt_number(r['rga_number'], 3)} | {fmt_number(r['niederlinski'], 3)} | "
+            f"{fmt_number(r['condition_number'], 3)} | {fmt_number(r['mri'], 3)} | {'yes' if r['viable'] else 'no'} | "
+            f"{s} |"
         )
     L += [
         "",

@@ -95,10 +95,10 @@ A,
 ## The published LQR gain
 
 K = [1.97 0.14] is exactly the **continuous-time** LQR of eq. (1) with Q = diag(0.0549, 0.0084), R = 1
-(h2loop's `lqr` gives K = [{K[0]:.6f} {K[1]:.6f}]; Kalman's return-difference identity
+(h2loop's `lqr` gives K = [{fmt_number(K[0])} {fmt_number(K[1])}]; Kalman's return-difference identity
 |1 + K(jωI - A)⁻¹B|² = 1 + (0.0549 ω² + 0.0084)/|det(jωI - A)|² fixes Q). Applied to eq. (1) read in discrete
-time, the same K places the poles at {lqr_info['discrete poles with K'][0]:.4f} and
-{lqr_info['discrete poles with K'][1]:.4f}: stable but oscillating at the Nyquist frequency, so it is not the
+time, the same K places the poles at {fmt_number(lqr_info['discrete poles with K'][0])} and
+{fmt_number(lqr_info['discrete poles with K'][1])}: stable but oscillating at the Nyquist frequency, so it is not the
 `dlqr` of the discrete model for any weights that would be chosen for speed tracking. The study uses the
 published K with the feed-forward N_r = 2.17 that makes eq. (1)'s DC gain one.
 
@@ -120,6 +120,9 @@ Why the simulation differs from the hardware:
 
 ## Simulated tests
 
+Settling "–": the speed does not stay within the 2 % band of the first set point (before the set point
+changes); load overshoot "–": no load in that test.
+
 {_table(res)}
 ## Published against reproduced
 
@@ -132,7 +135,7 @@ with Σ e_k² over the 0.5 s samples, the % rows use ∫e² dt.
 Speed-variation test; designs: PID Kp × Ki grid ({n_front['pid']}), LQR dlqr weights q1 × q2 with R = 1
 ({n_front['lqr']}), fuzzy-PID scalings kp_max × e_scale × p_scale ({n_front['fuzzy_pid']}); wall times
 {', '.join(f"{k} {v['wall_s']:.1f} s" for k, v in sweep_info.items())} (including compilation); the
-front is the last figure below. Load overshoot "–": no load in that test.
+front is the last figure below.
 
 ## Figures
 
