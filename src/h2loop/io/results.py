@@ -13,12 +13,30 @@ from .atomic import atomic_path, write_text
 __all__ = ["write_parquet", "write_csv", "write_json", "read_parquet"]
 
 
+def _arrow_table(traj):
+    """The trajectory's columns as an Arrow table, numeric columns wrapped without a copy.
+
+    ``pa.array(ndarray)`` imports pandas to check for pandas objects (~0.4 s, more than a small run's
+    simulation); wrapping the buffer of a numeric column does not.
+    """
+    import pyarrow as pa
+
+    arrays = []
+    for v in traj.columns.values():
+        a = np.asarray(v)
+        if a.ndim == 1 and a.dtype.kind in "fiu":
+            a = np.ascontiguousarray(a, dtype=a.dtype.newbyteorder("="))
+            arrays.append(pa.Array.from_buffers(pa.from_numpy_dtype(a.dtype), len(a), [None, pa.py_buffer(a)]))
+        else:
+            arrays.append(pa.array(a))
+    return pa.Table.from_arrays(arrays, names=list(traj.columns))
+
+
 def write_parquet(traj, path) -> Path:
     """Write a single-run trajectory as one Parquet table (one column per signal)."""
-    import pyarrow as pa
     import pyarrow.parquet as pq
 
-    table = pa.table({k: np.asarray(v) for k, v in traj.columns.items()})
+    table = _arrow_table(traj)
     meta = {k: str(v) for k, v in traj.meta.items()}
     table = table.replace_schema_metadata({b"h2loop": json.dumps(meta).encode()})
     with atomic_path(path) as tmp:
@@ -38,10 +56,9 @@ def write_csv(traj, path) -> Path:
 
     Arrow's CSV writer: the 12,001 x 30 bicycle trajectory in 0.05 s instead of 1.2 s through pandas.
     """
-    import pyarrow as pa
     import pyarrow.csv as pcsv
 
-    table = pa.table({k: np.asarray(v) for k, v in traj.columns.items()})
+    table = _arrow_table(traj)
     with atomic_path(path) as tmp:
         pcsv.write_csv(table, tmp, pcsv.WriteOptions(quoting_style="needed"))
     return Path(path)

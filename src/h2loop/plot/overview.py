@@ -1,4 +1,9 @@
-"""The overview figure of a run: the key signals against time, one panel each."""
+"""The overview figure of a run: the key signals against time, one panel each.
+
+Drawn by :mod:`h2loop.plot.raster` (Pillow) rather than matplotlib: ``h2loop run`` of a small scenario
+spends ~0.03 s on it instead of ~0.6-1.0 s (matplotlib's import, layout and rendering), so the figure is no
+longer the largest part of the command's start-up-dominated wall time.
+"""
 
 from __future__ import annotations
 
@@ -10,25 +15,16 @@ __all__ = ["overview_figure"]
 
 
 def overview_figure(traj, columns=(), path=None, title: str = ""):
-    """Plot ``columns`` (labels; default the first four non-time columns) of ``traj``; save to ``path``."""
-    import matplotlib
+    """Plot ``columns`` (labels; default the first four non-time columns) of ``traj``; save to ``path``.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Returns the path written, or the ``PIL.Image`` when ``path`` is None.
+    """
+    from .raster import line_panels
 
     cols = [c for c in columns if c in traj.columns] or [c for c in traj.names if c != "time [s]"][:4]
-    fig, axes = plt.subplots(len(cols), 1, figsize=(8, 1.9 * len(cols) + 0.6), sharex=True, squeeze=False)
-    for ax, c in zip(axes[:, 0], cols, strict=True):
-        ax.plot(traj.t, traj[c], lw=1.2)
-        ax.set_ylabel(c, fontsize=8)
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time [s]")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    img = line_panels(traj.t, [(c, traj[c]) for c in cols], title=title)
     if path is None:
-        return fig
+        return img
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+        img.save(tmp, format="PNG", dpi=(110, 110), compress_level=6)
     return Path(path)
