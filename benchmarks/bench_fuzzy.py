@@ -2,6 +2,8 @@
 
 Workloads:
 
+0. the public ``MamdaniFIS.evaluate`` on 10^6 random points (numpy arrays in, as a user calls it; chunked and
+   split over the cores inside), wall time with its CPU time beside it;
 1. the 25-rule Kp scheduler (``params/maghfiroh2020_kp.fis``) with the 1001-sample centroid, batched over
    2^20 random inputs: h2loop's exact prefix-sum path, its dense (batch × samples) path, and scikit-fuzzy's
    functions (baseline: memberships, fmin/fmax, defuzz point by point; a few hundred evaluations, same
@@ -9,7 +11,8 @@ Workloads:
 2. 10,648 fuzzy-PID designs (kp_max × e_scale × p_scale, 22³) through the 60 s speed-variation test with
    ``sim.batch`` (one vmapped run; compile time measured apart).
 
-Targets: >= 1 M evaluations/s on 2 cores; 10,000 designs in <= 5 s after compile.
+Targets: >= 3 M evaluations/s through ``evaluate`` on 10^6 points (2 cores, issue 15); 10,000 designs in <= 5 s
+after compile.
 """
 
 from __future__ import annotations
@@ -66,14 +69,32 @@ def _skfuzzy_eval(fis, e, p):
     return np.array(out)
 
 
+def _evaluate_record(fis, rng, n: int = 10**6):
+    import os
+
+    e, p = rng.uniform(-1, 1, n), rng.uniform(0, 1, n)
+    t0 = time.perf_counter()
+    fis.evaluate(error=e, power=p).block_until_ready()
+    first = time.perf_counter() - t0
+    best, cpu = float("inf"), None
+    for _ in range(3):
+        t0, c0 = time.perf_counter(), time.process_time()
+        fis.evaluate(error=e, power=p).block_until_ready()
+        if time.perf_counter() - t0 < best:
+            best, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return record("fuzzy: MamdaniFIS.evaluate, 10^6 points", "h2loop evaluate (public)", best, first - best,
+                  designs=n, evals_per_s=n / best, cpu_s=cpu, load=os.getloadavg()[0])
+
+
 def main(n_eval: int = 1 << 20, chunk: int = 16384, n_side: int = 22):
     fis = MamdaniFIS.from_fis(h2loop.params.path("maghfiroh2020_kp.fis"))
     rng = np.random.default_rng(0)
     e, p = jnp.asarray(rng.uniform(-1, 1, n_eval)), jnp.asarray(rng.uniform(0, 1, n_eval))
+    recs = [_evaluate_record(fis, rng)]
     fast = _chunked(fis, chunk)
     first, best, kp = timed(lambda: fast(e, p).block_until_ready(), repeat=3)
-    recs = [record("fuzzy: 25 rules, 1001-pt centroid", "h2loop (prefix sums, jit)", best, first - best,
-                   designs=n_eval, evals_per_s=n_eval / best)]
+    recs.append(record("fuzzy: 25 rules, 1001-pt centroid", "h2loop (prefix sums, jit)", best, first - best,
+                       designs=n_eval, evals_per_s=n_eval / best))
     n_dense = n_eval // 8
     dense = _chunked(fis.dense, 4096)
     first_d, best_d, kd = timed(lambda: dense(e[:n_dense], p[:n_dense]).block_until_ready(), repeat=1)
@@ -100,10 +121,13 @@ def main(n_eval: int = 1 << 20, chunk: int = 16384, n_side: int = 22):
     recs.append(record(f"fuzzy-PID sweep: {len(grid)} designs, 60 s test", "h2loop batch (vmap)", best_s,
                        first_s - best_s, designs=len(grid)))
     print_table(recs)
-    print(f"prefix-sum path {recs[0]['evals_per_s'] / 1e6:.2f} M evaluations/s, "
-          f"{recs[0]['evals_per_s'] / recs[1]['evals_per_s']:.0f}x the dense path, "
-          f"{recs[0]['evals_per_s'] / recs[2]['evals_per_s']:.0f}x scikit-fuzzy "
-          f"(which differs by up to {recs[2]['max_diff']:.1e}: its centroid integrates the interpolant); "
+    ev, fast_r, dense_r, sk = recs[:4]
+    print(f"evaluate {ev['evals_per_s'] / 1e6:.2f} M evaluations/s on 10^6 points (CPU {ev['cpu_s']:.2f} s in "
+          f"{ev['wall_s']:.2f} s, load {ev['load']:.1f}); "
+          f"prefix-sum path {fast_r['evals_per_s'] / 1e6:.2f} M evaluations/s, "
+          f"{fast_r['evals_per_s'] / dense_r['evals_per_s']:.0f}x the dense path, "
+          f"{fast_r['evals_per_s'] / sk['evals_per_s']:.0f}x scikit-fuzzy "
+          f"(which differs by up to {sk['max_diff']:.1e}: its centroid integrates the interpolant); "
           f"sweep {len(grid)} designs in {best_s:.2f} s after {first_s - best_s:.1f} s compile")
     return recs
 

@@ -243,3 +243,32 @@ def test_fast_centroid_equals_dense_sums(spec_fis):
     assert fis.chain() is not None
     np.testing.assert_allclose(np.asarray(jax.jit(fis)(e, p)), np.asarray(jax.jit(fis.dense)(e, p)),
                                rtol=0, atol=1e-13)
+
+
+def test_bucket_search_equals_searchsorted():
+    """Oracle: numpy.searchsorted on the same tables, for levels on the bucket edges, on table values and at
+    random (the index bounds per bucket are exact, so the search must be too)."""
+    from h2loop.controllers.fuzzy_fast import _BUCKETS, _searcher
+
+    rng = np.random.default_rng(5)
+    ramp = np.minimum(1.0, np.maximum(0.0, (np.arange(300) - 40) / 170.0))  # a ramp with flat ends
+    steep = np.exp(-((np.arange(300) - 299) / 25.0) ** 2)  # a Gaussian flank: several samples per bucket
+    for table in (ramp, steep):
+        W = np.concatenate([np.arange(_BUCKETS + 1) / _BUCKETS, table, rng.uniform(0, 1, 500), [0.0, 1.0]])
+        for side in ("left", "right"):
+            for arr, negate in ((table, False), (-table[::-1], True)):
+                got = np.asarray(jax.jit(_searcher(arr, side, negate))(W))
+                np.testing.assert_array_equal(got, np.searchsorted(arr, -W if negate else W, side=side))
+
+
+def test_large_batches_are_chunked_with_the_same_numbers(spec_fis):
+    """Oracle: the dense plain-sum evaluation (the definition) point by point; a batch above the chunking
+    threshold (padded, split over threads, broadcast against a scalar) gives the unchunked numbers."""
+    from h2loop.controllers.fuzzy_batch import CHUNK
+
+    rng = np.random.default_rng(11)
+    n = 4 * CHUNK + 123
+    e = rng.uniform(-1.2, 1.2, n)
+    got = np.asarray(spec_fis.evaluate(error=e, power=0.4))
+    assert got.shape == (n,)
+    np.testing.assert_allclose(got, np.asarray(jax.jit(spec_fis.dense)(e, np.full(n, 0.4))), rtol=0, atol=1e-13)

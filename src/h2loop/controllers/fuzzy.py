@@ -29,6 +29,7 @@ Rules are text (:func:`parse_rule`) or index tuples; MATLAB ``.fis`` files are r
 
 from __future__ import annotations
 
+import math
 import re
 
 import equinox as eqx
@@ -248,8 +249,13 @@ class MamdaniFIS(eqx.Module):
         w = self.firing(*xs)
         levels = []
         for c in range(1, len(self.output.terms) + 1):
-            idx = [r for r, rule in enumerate(self.rules) if rule[1] == c]
-            levels.append(jnp.max(w[..., jnp.asarray(idx)], axis=-1) if idx else jnp.zeros(w.shape[:-1]))
+            # a chain of maxima over static columns: a max over w[..., index array] is a gather, which XLA
+            # does not fuse (it cost 40 % of an evaluation)
+            cols = [w[..., r] for r, rule in enumerate(self.rules) if rule[1] == c]
+            level = cols[0] if cols else jnp.zeros(w.shape[:-1])
+            for col in cols[1:]:
+                level = jnp.maximum(level, col)
+            levels.append(level)
         return jnp.stack(levels, axis=-1)
 
     def aggregate(self, *xs):
@@ -284,6 +290,11 @@ class MamdaniFIS(eqx.Module):
         """Crisp output for inputs given positionally (arrays broadcast against each other)."""
         if len(xs) != len(self.inputs):
             raise ParameterError("inputs", len(xs), f"{len(self.inputs)} arrays ({self.input_names})")
+        if not any(isinstance(x, jax.core.Tracer) for x in xs):
+            from .fuzzy_batch import CHUNK, evaluate_chunked
+
+            if math.prod(np.broadcast_shapes(*(np.shape(x) for x in xs))) >= 4 * CHUNK:
+                return evaluate_chunked(self, xs)  # large batches: in chunks, over the cores
         return _jit_call(self, *(jnp.asarray(x, dtype=float) for x in xs))
 
     def _call(self, *xs):

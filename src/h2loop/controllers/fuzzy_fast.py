@@ -16,7 +16,11 @@ only the first term, after the last sample of term C-2 only the last), the sampl
 
 All indices come from exact comparisons of the sampled tables, so the result equals the plain sums up to the
 rounding of the prefix differences (< 1e-13 relative): O(terms · log samples) work instead of O(terms ·
-samples) per evaluation. Used by :class:`~h2loop.controllers.MamdaniFIS` for min implication and the sampled
+samples) per evaluation. The threshold indices are searched in a bucket of the level (:func:`_searcher`):
+the levels lie in [0, 1], so ``floor(W · 1024)`` (exact: a power-of-two scaling) picks one of 1024 buckets
+whose index bounds are tabulated from the same comparisons; what remains is a binary search over the few
+samples inside one bucket (one comparison for the ramps of triangles and trapezoids) instead of ~8 over
+the whole segment. Used by :class:`~h2loop.controllers.MamdaniFIS` for min implication and the sampled
 centroid whenever :func:`chain_plan` accepts the output terms.
 """
 
@@ -61,8 +65,50 @@ def chain_plan(table: np.ndarray):
     return tuple(segs)
 
 
+_BUCKETS = 1024
+
+
+def _searcher(arr: np.ndarray, side: str, negate: bool):
+    """``q -> searchsorted(arr, q, side)`` for queries ``q = -W`` (``negate``) or ``q = W``, ``W`` in [0, 1].
+
+    ``W`` in bucket ``b = floor(1024 W)`` (``W = 1`` in the last) lies in ``[b/1024, (b+1)/1024]``; searchsorted
+    is monotone in the query, so the index lies between those of the bucket's edges (tabulated here), and a
+    fixed number of bisection steps (enough for the widest bucket) finds it with the exact comparisons.
+    """
+    edges = np.arange(_BUCKETS + 1) / _BUCKETS
+    at = np.searchsorted(arr, -edges if negate else edges, side=side)
+    lo, hi = (at[1:], at[:-1]) if negate else (at[:-1], at[1:])
+    steps = int(np.ceil(np.log2(int(np.max(hi - lo)) + 1)))
+    n = len(arr)
+    bounds, a = jnp.asarray(np.stack([lo, hi], axis=-1), jnp.int32), jnp.asarray(arr)
+
+    def search(W):
+        b = jnp.clip(jnp.floor(W * _BUCKETS), 0, _BUCKETS - 1).astype(jnp.int32)
+        q = -W if negate else W
+        lohi = bounds[b]  # one gather for both bounds
+        lo, hi = lohi[..., 0], lohi[..., 1]
+        for _ in range(steps):
+            mid = (lo + hi) >> 1
+            v = a[jnp.minimum(mid, n - 1)]
+            right = (v <= q) if side == "right" else (v < q)
+            active = lo < hi
+            lo = jnp.where(active & right, mid + 1, lo)
+            hi = jnp.where(active & ~right, mid, hi)
+        return lo
+
+    return search
+
+
 def _prefix(v):
     return np.concatenate([[0.0], np.cumsum(v)])
+
+
+def _rows(idx, *cols):
+    """The prefix columns at ``idx``: one gather of their stacked rows (constants for a fixed index)."""
+    if isinstance(idx, int):
+        return [c[idx] for c in cols]
+    g = jnp.asarray(np.stack(cols, axis=-1))[idx]
+    return [g[..., i] for i in range(len(cols))]
 
 
 def chain_sums(table: np.ndarray, y: np.ndarray, plan, W):
@@ -70,33 +116,31 @@ def chain_sums(table: np.ndarray, y: np.ndarray, plan, W):
     P0 = [_prefix(t) for t in table]
     P1 = [_prefix(y * t) for t in table]
     Y1 = _prefix(y)
+    W = jnp.clip(W, 0.0, 1.0)  # levels lie in [0, 1]; a rounding excess would change no A_k = min(W, mu_k)
     s0 = jnp.zeros(W.shape[:-1])
     s1 = jnp.zeros(W.shape[:-1])
-
-    def take(arr, idx):
-        return jnp.asarray(arr)[idx]
-
     for s, e, a, b, kx in plan:
         Ta = None if a is None else table[a, s:e]
         Tb = None if b is None else table[b, s:e]
         Wa = None if a is None else W[..., a]
         Wb = None if b is None else W[..., b]
         if a is None:
-            ks = jnp.full(W.shape[:-1], s)
+            ks = s
         elif b is None:
-            ks = jnp.full(W.shape[:-1], e)
+            ks = e
         else:
-            iB = s + jnp.searchsorted(jnp.asarray(Tb), Wa, side="left")
-            iA = s + jnp.searchsorted(jnp.asarray(-Ta), -Wb, side="left")
+            iB = s + _searcher(Tb, "left", False)(Wa)
+            iA = s + _searcher(-Ta, "left", True)(Wb)
             ks = jnp.where(Wb >= Wa, jnp.minimum(iB, kx), jnp.maximum(iA, jnp.minimum(kx, iB)))
+        at_ks = _rows(ks, *([] if a is None else [P0[a], P1[a]]), *([] if b is None else [P0[b], P1[b]]))
         if a is not None:  # f1 = min(Wa, Ta) on [s, ks)
-            j1 = s + jnp.searchsorted(jnp.asarray(-Ta), -Wa, side="right")
-            lo1 = jnp.clip(j1, s, ks)
-            s0 = s0 + Wa * (lo1 - s) + take(P0[a], ks) - take(P0[a], lo1)
-            s1 = s1 + Wa * (take(Y1, lo1) - Y1[s]) + take(P1[a], ks) - take(P1[a], lo1)
+            lo1 = jnp.clip(s + _searcher(-Ta, "right", True)(Wa), s, ks)
+            p0, p1, y1 = _rows(lo1, P0[a], P1[a], Y1)
+            s0 = s0 + Wa * (lo1 - s) + at_ks[0] - p0
+            s1 = s1 + Wa * (y1 - Y1[s]) + at_ks[1] - p1
         if b is not None:  # f2 = min(Wb, Tb) on [ks, e)
-            j2 = s + jnp.searchsorted(jnp.asarray(Tb), Wb, side="left")
-            hi2 = jnp.clip(j2, ks, e)
-            s0 = s0 + take(P0[b], hi2) - take(P0[b], ks) + Wb * (e - hi2)
-            s1 = s1 + take(P1[b], hi2) - take(P1[b], ks) + Wb * (Y1[e] - take(Y1, hi2))
+            hi2 = jnp.clip(s + _searcher(Tb, "left", False)(Wb), ks, e)
+            p0, p1, y1 = _rows(hi2, P0[b], P1[b], Y1)
+            s0 = s0 + p0 - at_ks[-2] + Wb * (e - hi2)
+            s1 = s1 + p1 - at_ks[-1] + Wb * (Y1[e] - y1)
     return s0, s1
