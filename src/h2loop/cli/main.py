@@ -58,23 +58,9 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--workers", type=int, metavar="N", help="start a local Dask cluster of N worker processes")
     g.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="use an existing dask.distributed cluster")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.add_argument("--replace", action="store_true", help="discard the results of another sweep in --out "
+                    "(without it, a folder holding another sweep is refused)")
     sw.set_defaults(func=_cmd_sweep)
-
-    ss = sub.add_parser("sweep-summary", help=argparse.SUPPRESS, prog="h2loop sweep summary",
-                        description="Print the best designs of a sweep by a metric.")
-    ss.add_argument("dir", help="the sweep's output folder")
-    ss.add_argument("--best", required=True, metavar="METRIC", help="metric to rank by (smallest first)")
-    ss.add_argument("--max", action="store_true", help="largest first")
-    ss.add_argument("-n", type=int, default=10, help="how many designs (default 10)")
-    ss.set_defaults(func=_cmd_sweep_summary)
-
-    sp = sub.add_parser("sweep-plot", help=argparse.SUPPRESS, prog="h2loop sweep plot",
-                        description="Heat map of a metric over two parameters and a parallel-coordinates plot.")
-    sp.add_argument("dir", help="the sweep's output folder")
-    sp.add_argument("--metric", required=True, help="metric to show")
-    sp.add_argument("--x", required=True, help="parameter on the x axis")
-    sp.add_argument("--y", required=True, help="parameter on the y axis")
-    sp.set_defaults(func=_cmd_sweep_plot)
 
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
                        description="Reproduce all studies into one report and print where it is.")
@@ -84,6 +70,27 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _sweep_tool_parser(tool: str) -> argparse.ArgumentParser:
+    """``h2loop sweep summary`` and ``h2loop sweep plot``: parsers of their own (no hidden sub-commands)."""
+    if tool == "summary":
+        ss = argparse.ArgumentParser(prog="h2loop sweep summary",
+                                     description="Print the best designs of a sweep by a metric.")
+        ss.add_argument("dir", help="the sweep's output folder")
+        ss.add_argument("--best", required=True, metavar="METRIC", help="metric to rank by (smallest first)")
+        ss.add_argument("--max", action="store_true", help="largest first")
+        ss.add_argument("-n", type=int, default=10, help="how many designs (default 10)")
+        ss.set_defaults(func=_cmd_sweep_summary)
+        return ss
+    sp = argparse.ArgumentParser(prog="h2loop sweep plot", description="Heat map of a metric over two "
+                                 "parameters and a parallel-coordinates plot.")
+    sp.add_argument("dir", help="the sweep's output folder")
+    sp.add_argument("--metric", required=True, help="metric to show")
+    sp.add_argument("--x", required=True, help="parameter on the x axis")
+    sp.add_argument("--y", required=True, help="parameter on the y axis")
+    sp.set_defaults(func=_cmd_sweep_plot)
+    return sp
+
+
 def _usage(parser):
     parser.print_help()
     return 2
@@ -91,10 +98,12 @@ def _usage(parser):
 
 def main(argv=None) -> int:
     """Entry point of the ``h2loop`` command; returns the exit status."""
-    parser = _parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     if len(argv) >= 2 and argv[0] == "sweep" and argv[1] in ("summary", "plot"):
-        argv = [f"sweep-{argv[1]}", *argv[2:]]
+        parser = _sweep_tool_parser(argv[1])
+        argv = argv[2:]
+    else:
+        parser = _parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
@@ -121,9 +130,12 @@ def _cmd_run(args):
     from pathlib import Path
 
     from ..io import load_scenario, parse_overrides, run_spec, write_run
+    from ..io.outdir import check_out_dir
+    from ..io.run import RUN_FILES
     from .console import console
 
     spec = load_scenario(args.scenario, parse_overrides(args.overrides))
+    check_out_dir(args.out, RUN_FILES)  # before simulating: a bad --out costs nothing
     _enable_cache()
     with console.status(f"simulating {Path(args.scenario).name} ..."):
         system, traj, summary = run_spec(spec)
@@ -163,14 +175,16 @@ def _cmd_params_show(args):
 def _cmd_sweep(args):
     from ..io import parse_overrides
     from ..sweep import load_sweep, run_sweep
+    from ..sweep.driver import check_workers
     from .console import console
 
+    check_workers(args.workers)
     overrides = parse_overrides(args.overrides)
     spec = load_sweep(args.sweep, overrides)
     _enable_cache()
-    backend = "dask" if (args.workers or args.scheduler) else "local"
+    backend = "dask" if (args.workers is not None or args.scheduler is not None) else "local"
     rep = run_sweep(spec, args.out, backend=backend, workers=args.workers, scheduler=args.scheduler,
-                    progress=not args.no_progress, overrides=overrides)
+                    progress=not args.no_progress, overrides=overrides, replace=args.replace)
     console.print(f"{rep.total} designs: {rep.skipped} already done, {rep.computed} computed "
                   f"({rep.failed} failed, {rep.invalid} invalid) in {rep.wall_s:.1f} s "
                   f"({rep.designs_per_s:.1f} designs/s, {backend} backend) → {rep.out_dir}/results")
@@ -180,13 +194,17 @@ def _cmd_sweep(args):
 def _cmd_sweep_summary(args):
     import pandas as pd
 
-    from ..sweep import best_designs, read_results
+    from ..core.errors import ParameterError
+    from ..sweep import best_designs
     from .console import console
 
-    df = read_results(args.dir)
+    if args.n < 1:
+        raise ParameterError("-n", args.n, "a whole number >= 1 (how many designs to list)")
+    res = _load(args.dir)
+    df = res.frame
     counts = df["status"].value_counts().to_dict() if not df.empty else {}
     console.print(f"{len(df)} designs recorded: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
-    best = best_designs(args.dir, args.best, n=args.n, maximize=args.max)
+    best = best_designs(df, args.best, n=args.n, maximize=args.max, where=args.dir)
     with pd.option_context("display.width", 200, "display.max_columns", 50):
         console.print(best.to_string(index=False), markup=False)
     return 0
@@ -195,27 +213,35 @@ def _cmd_sweep_summary(args):
 def _cmd_sweep_plot(args):
     from pathlib import Path
 
+    from ..core.errors import H2loopError, UnknownNameError
     from ..plot.sweep import heatmap, parallel_coordinates
-    from ..sweep import read_results
-    from ..sweep.summary import metric_columns
+    from ..sweep.summary import metric_columns, parameter_columns
     from .console import console
 
-    df = read_results(args.dir)
+    df = _load(args.dir).frame
     if df.empty:
-        from ..core.errors import H2loopError
-
         raise H2loopError(f"no results in {args.dir}")
     if args.metric not in metric_columns(df):
-        from ..core.errors import UnknownNameError
-
         raise UnknownNameError("metric", args.metric, metric_columns(df))
+    params = parameter_columns(df)
+    for axis in (args.x, args.y):
+        if axis not in params:
+            raise UnknownNameError("varied parameter", axis, params)
     out = Path(args.dir)
     h = heatmap(df, args.x, args.y, args.metric, out / f"heatmap_{_safe(args.metric)}.png")
-    params = [c for c in df.columns if not c.startswith(("metric:", "trajectory:")) and c not in
-              ("key", "status", "message")]
     pc = parallel_coordinates(df, params, args.metric, out / f"parallel_{_safe(args.metric)}.png")
     console.print(f"{h}\n{pc}")
     return 0
+
+
+def _load(folder):
+    """The sweep's results, with a warning line for the part files that were skipped."""
+    from ..sweep.dataset import load_results
+
+    res = load_results(folder)
+    if res.skipped:
+        print(f"h2loop: warning: {res.skipped_note()}", file=sys.stderr)
+    return res
 
 
 def _safe(name):

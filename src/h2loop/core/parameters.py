@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -137,11 +136,10 @@ class ParameterSet:
     @classmethod
     def from_toml(cls, path) -> ParameterSet:
         """Read a parameter-set file (format in the module docstring)."""
+        from .tomlfile import read_toml
+
         path = Path(path)
-        try:
-            data = tomllib.loads(path.read_text())
-        except (OSError, tomllib.TOMLDecodeError) as e:
-            raise ScenarioError(f"cannot read parameter set {path.name}: {e}") from None
+        data = read_toml(path, "parameter set")[0]
         head = data.pop("set", None)
         if not isinstance(head, dict) or "name" not in head or "system" not in head:
             raise ScenarioError(f"{path.name}: needs a [set] table with 'name' and 'system'")

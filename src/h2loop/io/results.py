@@ -14,12 +14,15 @@ __all__ = ["write_parquet", "write_csv", "write_json", "read_parquet"]
 
 
 def write_parquet(traj, path) -> Path:
-    """Write a single-run trajectory as one Parquet table (one column per signal)."""
+    """Write a single-run trajectory as one Parquet table (one column per signal), the same bytes for the same
+    trajectory."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     table = pa.table({k: np.asarray(v) for k, v in traj.columns.items()})
-    meta = {k: str(v) for k, v in traj.meta.items()}
+    # the run's numbers only: the wall time (different on every run) belongs in summary.json, so two identical
+    # runs write identical files
+    meta = {k: str(v) for k, v in traj.meta.items() if not k.startswith("wall time")}
     table = table.replace_schema_metadata({b"h2loop": json.dumps(meta).encode()})
     with atomic_path(path) as tmp:
         pq.write_table(table, tmp)

@@ -1,14 +1,15 @@
 """``run_scenario``: a validated scenario file → simulation → the result files of ``h2loop run``.
 
-Writes ``trajectory.parquet``, ``trajectory.csv``, ``summary.json`` and ``overview.png`` into the output
-folder, each atomically; nothing is written when validation or the simulation fails.
+Writes ``trajectory.parquet``, ``trajectory.csv``, ``summary.json`` and ``overview.png`` into a temporary
+sibling of the output folder, which replaces the folder as a whole once all four are written
+(:func:`~h2loop.io.outdir.replace_folder`); nothing is written when validation or the simulation fails, and a
+failed write (a full disk) leaves the earlier results as they were.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import time
-from pathlib import Path
 
 from .. import __version__
 from ..core.scenario import Scenario
@@ -16,7 +17,10 @@ from ..sim import simulate
 from .results import write_csv, write_json, write_parquet
 from .scenario_file import ScenarioSpec
 
-__all__ = ["run_spec", "write_run", "prepare"]
+__all__ = ["run_spec", "write_run", "prepare", "RUN_FILES"]
+
+RUN_FILES = frozenset({"trajectory.parquet", "trajectory.csv", "summary.json", "overview.png"})
+"""The files of a run folder: an existing ``--out`` holding only these is replaced by a new run."""
 
 
 def prepare(spec: ScenarioSpec, params=None):
@@ -66,16 +70,21 @@ def _check_signals(system, scenario: Scenario):
 
 
 def write_run(out_dir, system, traj, summary) -> dict:
-    """Write the four result files; return their paths by kind."""
+    """Write the four result files as one set replacing ``out_dir``; return their final paths by kind."""
+    from ..core.errors import H2loopError
     from ..plot.overview import overview_figure
+    from .outdir import check_out_dir, replace_folder
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {
-        "trajectory.parquet": write_parquet(traj, out / "trajectory.parquet"),
-        "trajectory.csv": write_csv(traj, out / "trajectory.csv"),
-        "summary.json": write_json(summary, out / "summary.json"),
-    }
-    paths["overview.png"] = overview_figure(traj, system.overview, out / "overview.png",
-                                            title=f"{summary['parameter set']}: {summary['description']}")
-    return paths
+    out = check_out_dir(out_dir, RUN_FILES)
+    try:
+        with replace_folder(out) as tmp:
+            write_parquet(traj, tmp / "trajectory.parquet")
+            write_csv(traj, tmp / "trajectory.csv")
+            write_json(summary, tmp / "summary.json")
+            overview_figure(traj, system.overview, tmp / "overview.png",
+                            title=f"{summary['parameter set']}: {summary['description']}")
+    except OSError as e:
+        raise H2loopError(f"cannot write the results to {str(out)!r}: {e.strerror or e}; nothing was "
+                          "changed there") from None
+    return {name: out / name for name in ("trajectory.parquet", "trajectory.csv", "summary.json",
+                                          "overview.png")}

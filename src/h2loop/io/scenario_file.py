@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
 import tomllib
 from pathlib import Path
 from typing import Literal
@@ -38,6 +39,7 @@ from ..core.errors import ParameterError, ScenarioError, UnknownNameError
 from ..core.parameters import ParameterSet
 from ..core.scenario import SOLVERS, Scenario, SolverOptions
 from ..core.signal import Constant, PiecewiseLinear, Ramp, Step, Steps
+from ..core.tomlfile import check_depth, read_toml
 
 __all__ = ["ScenarioSpec", "load_scenario", "parse_overrides", "apply_overrides", "flatten"]
 
@@ -76,6 +78,9 @@ class SignalSection(_Strict):
     stop: float | None = None
 
 
+SIGNAL_LIMIT = 1e12
+"""Largest magnitude of a number in a signal table (SI units): beyond it a run or its figure overflows."""
+
 _NEEDS = {"constant": ("value",), "step": ("time", "before", "after"), "steps": ("times", "values"),
           "ramp": ("start", "slope"), "piecewise_linear": ("times", "values")}
 
@@ -89,6 +94,7 @@ def _signal(name, s: SignalSection):
     if extra:
         raise ScenarioError(f"signals.{name}: kind {s.kind!r} does not take {sorted(extra)}; it takes "
                             + ", ".join(sorted(allowed - {'kind'})))
+    _check_signal_numbers(name, s)
     try:
         if s.kind == "constant":
             return Constant(s.value)
@@ -100,6 +106,18 @@ def _signal(name, s: SignalSection):
         return cls(s.times, s.values)
     except ParameterError as e:
         raise ParameterError(f"signals.{name}.{e.name}", e.value, e.valid) from None
+
+
+def _check_signal_numbers(name, s: SignalSection):
+    """Every number of a signal finite and within :data:`SIGNAL_LIMIT`; a ramp's stop not before its start."""
+    for field in ("value", "time", "before", "after", "times", "values", "start", "slope", "initial", "stop"):
+        v = getattr(s, field)
+        for i, x in enumerate(v if isinstance(v, list) else [v]):
+            if x is not None and not (math.isfinite(x) and abs(x) <= SIGNAL_LIMIT):
+                key = f"signals.{name}.{field}" + (f"[{i}]" if isinstance(v, list) else "")
+                raise ParameterError(key, x, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
+    if s.kind == "ramp" and s.stop is not None and s.start is not None and s.stop < s.start:
+        raise ParameterError(f"signals.{name}.stop", s.stop, f">= its start ({s.start:g} s)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -178,27 +196,34 @@ def _pydantic_error(section: str, e: pydantic.ValidationError, model) -> Scenari
             rng.append(f"{sym} {ctx[op]}")
     if rng:
         return ParameterError(key, value, " and ".join(rng))
+    if err["type"] in ("float_type", "int_type", "float_parsing", "int_parsing"):
+        return ScenarioError(f"{key} = {value!r} is not a number")
     if "expected" in ctx:
         return ParameterError(key, value, f"one of {ctx['expected']}")
     return ScenarioError(f"{key} = {value!r}: {err['msg']}")
 
 
+_TABLES = {"plant": "[plant.stack]", "controller": "[controller]", "signals": "[signals.NAME]",
+           "initial": "[initial] with 'STATE = value' lines", "simulation": "[simulation] with 'duration = 10.0'"}
+
+
+def _check_number_given(p, key, value):
+    """A string for a numeric parameter (``--set kp=abc``) is reported as not a number, not as out of range."""
+    numeric = p.choices is None and not isinstance(p.value, bool | str)
+    if numeric and isinstance(value, str):
+        raise ScenarioError(f"{key} = {value!r} is not a number: valid is {p.valid}")
+
+
 def load_scenario(path, overrides: dict | None = None) -> ScenarioSpec:
     """Read and completely validate a scenario file (plus ``--set`` overrides)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {e.strerror}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(f"{path.name} is not valid TOML: {e}") from None
+    data, text = read_toml(path, "scenario file")
     return scenario_from_dict(apply_overrides(data, overrides or {}), source=text, name=path.name)
 
 
 def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> ScenarioSpec:
     """Validate the parsed contents of a scenario file."""
+    check_depth(data, name)
     for key in data:
         if key not in _TOP:
             raise UnknownNameError("top-level key", key, _TOP)
@@ -208,15 +233,16 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
     if not isinstance(data["params"], str):
         raise ParameterError("params", data["params"], "the name of a parameter set")
     ps = param_registry.load(data["params"])
+    for section, example in _TABLES.items():
+        if section in data and not isinstance(data[section], dict):
+            raise ScenarioError(f"{name}: {section} = {data[section]!r} must be a table, e.g. {example}")
     overrides = {}
     for section in ("plant", "controller"):
-        sec = data.get(section, {})
-        if not isinstance(sec, dict):
-            raise ScenarioError(f"{section} must be a table, e.g. [{section}.stack]")
-        for key, value in flatten(sec, section):
+        for key, value in flatten(data.get(section, {}), section):
             if key not in ps.parameters:
                 close = difflib.get_close_matches(key, list(ps.keys()), n=3, cutoff=0.6)
                 raise UnknownNameError(f"parameter of set {ps.name!r}", key, close or ps.keys())
+            _check_number_given(ps.parameters[key], key, value)
             overrides[key] = value
     ps = ps.with_overrides(overrides)
 
@@ -237,8 +263,8 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
     initial = data.get("initial") or {}
     for k, v in initial.items():
-        if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ParameterError(f"initial.{k}", v, "a number")
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise ParameterError(f"initial.{k}", v, "a finite number")
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps)
     scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
     desc = data.get("description", "")

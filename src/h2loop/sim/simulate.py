@@ -17,6 +17,7 @@ from ..core.errors import H2loopError, SimulationError
 from ..core.plant import AbstractPlant
 from ..core.scenario import Scenario
 from ..core.trajectory import Trajectory
+from .checks import check_params, check_signals
 from .engine import STATUS_MESSAGES, run
 from .plan import make_plan
 
@@ -61,15 +62,21 @@ def _prepare(plant, controller, scenario, plant_params, controller_params):
         raise H2loopError(f"scenario must be a Scenario, not {type(scenario).__name__}")
     ctrls = _controllers(controller)
     plan = make_plan(plant, ctrls, scenario)
+    check_signals(plan, scenario)
+    if plant_params is not None:
+        check_params(plant_params, plant.params, f"plant_params ({type(plant).__name__})")
     pp = _as_arrays(plant.params if plant_params is None else plant_params)
     if controller_params is None:
         cps = tuple(_as_arrays(c.params) for c in ctrls)
     else:
         cps = tuple(controller_params) if len(ctrls) != 1 or isinstance(controller_params, tuple) and \
             len(controller_params) == 1 else (controller_params,)
-        cps = tuple(_as_arrays(c) for c in cps)
         if len(cps) != len(ctrls):
             raise H2loopError(f"controller_params has {len(cps)} entries for {len(ctrls)} controllers")
+        for i, (c, given) in enumerate(zip(ctrls, cps, strict=True)):
+            where = "controller_params" + (f"[{i}]" if len(ctrls) > 1 else "")
+            check_params(given, c.params, f"{where} ({type(c).__name__})")
+        cps = tuple(_as_arrays(c) for c in cps)
     return ctrls, plan, pp, cps
 
 

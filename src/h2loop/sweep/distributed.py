@@ -12,7 +12,30 @@ from ..core.errors import H2loopError
 from .dataset import part_path, write_part
 from .designs import design_key
 
-__all__ = ["run_dask", "chunk_task"]
+__all__ = ["run_dask", "chunk_task", "check_scheduler"]
+
+
+def check_scheduler(address: str, timeout: float = 5.0):
+    """``address`` is ``tcp://HOST:PORT`` (or ``tls://``) and something listens there, else an error."""
+    import socket
+    from urllib.parse import urlsplit
+
+    from ..core.errors import ParameterError
+
+    valid = "an address tcp://HOST:PORT (or tls://HOST:PORT) of a running dask scheduler"
+    try:
+        u = urlsplit(str(address))
+        host, port = u.hostname, u.port
+    except ValueError:
+        raise ParameterError("--scheduler", address, valid) from None
+    if u.scheme not in ("tcp", "tls") or not host or port is None or u.path not in ("", "/"):
+        raise ParameterError("--scheduler", address, valid)
+    try:
+        socket.create_connection((host, port), timeout=timeout).close()
+    except OSError as e:
+        reason = e.strerror or type(e).__name__.replace("Error", " error").strip()
+        raise H2loopError(f"--scheduler {address!r}: cannot reach a scheduler there ({reason}); start one with "
+                          "`dask scheduler` or use --workers N for a local cluster") from None
 
 
 def chunk_task(sweep_path: str, overrides: dict | None, chunk: list[dict], out_dir: str) -> list[str]:
@@ -43,7 +66,10 @@ def run_dask(spec, out_dir, chunks, workers=None, scheduler=None, overrides=None
         return
     cluster = None
     if scheduler:
-        client = Client(scheduler, timeout="20s")
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as e:
+            raise H2loopError(f"--scheduler {scheduler!r}: no dask scheduler answered ({e})") from None
     else:
         cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
                                dashboard_address=None)

@@ -1,19 +1,21 @@
 """``run_sweep``: split the remaining designs into chunks, run them on a backend, record each chunk once.
 
 The designs already in ``DIR/results`` are skipped (matched by key), so re-running an interrupted sweep
-finishes it without recomputing anything. Backends: ``local`` (threads over chunks, each chunk one vmapped,
-jit-compiled simulation; both cores busy) and ``dask`` (each chunk one task on a dask.distributed cluster).
+finishes it without recomputing anything. The folder is held for the run (:mod:`.folder`: one sweep per
+folder, one writer at a time), and parts that cannot be used are set aside and their designs recomputed.
+Backends: ``local`` (threads over chunks, each chunk one vmapped, jit-compiled simulation; both cores busy)
+and ``dask`` (each chunk one task on a dask.distributed cluster).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import time
-from pathlib import Path
 
-from ..io.results import write_json
-from .dataset import done_keys
+from ..core.errors import ParameterError
+from .dataset import scan, set_aside
 from .designs import design_key, designs
+from .folder import claim
 
 __all__ = ["run_sweep", "SweepReport", "plan_chunks"]
 
@@ -36,23 +38,73 @@ class SweepReport:
         return self.computed / self.wall_s if self.wall_s > 0 else float("nan")
 
 
-def plan_chunks(spec, out_dir):
-    """All designs, the ones not yet done, and those split into chunks of ``spec.chunk_size``."""
-    all_designs = designs(spec)
-    done = done_keys(out_dir)
+def plan_chunks(spec, out_dir, all_designs=None):
+    """All designs, the ones not yet done, and those split into chunks of ``spec.chunk_size``.
+
+    Parts that cannot be used (damaged, or holding designs of another sweep) are set aside first.
+    """
+    all_designs = designs(spec) if all_designs is None else all_designs
+    good, bad = scan(out_dir, {design_key(spec.fingerprint, d) for d in all_designs})
+    set_aside(out_dir, bad)
+    done = {k for _, keys in good for k in keys}
     todo = [d for d in all_designs if design_key(spec.fingerprint, d) not in done]
     n = spec.chunk_size
     return all_designs, todo, [todo[i:i + n] for i in range(0, len(todo), n)]
 
 
 def run_sweep(spec, out_dir, *, backend: str = "local", workers: int | None = None,
-              scheduler: str | None = None, progress: bool = True, overrides: dict | None = None) -> SweepReport:
-    """Run (or finish) sweep ``spec`` into ``out_dir``; return a :class:`SweepReport`."""
-    out = Path(out_dir)
-    all_designs, todo, chunks = plan_chunks(spec, out)
-    out.mkdir(parents=True, exist_ok=True)
-    write_json({"sweep file": spec.path, "sweep": spec.text, "designs": len(all_designs),
-                "varied": list(spec.vary), "chunk size": spec.chunk_size}, out / "sweep.json")
+              scheduler: str | None = None, progress: bool = True, overrides: dict | None = None,
+              replace: bool = False) -> SweepReport:
+    """Run (or finish) sweep ``spec`` into ``out_dir``; return a :class:`SweepReport`.
+
+    Everything is checked before the first design runs: the backend's options (``workers`` >= 1, a reachable
+    ``scheduler``), the output folder (writable, this sweep's or new; ``replace=True`` discards another
+    sweep's results there) and the kept trajectory columns.
+    """
+    if backend not in ("local", "dask"):
+        raise ParameterError("backend", backend, "'local' or 'dask'")
+    check_workers(workers)
+    if backend == "dask" and scheduler:
+        from .distributed import check_scheduler
+
+        check_scheduler(scheduler)
+    all_designs = designs(spec)
+    keys = {design_key(spec.fingerprint, d) for d in all_designs}
+    _check_keep(spec)
+    with claim(out_dir, spec, keys, len(all_designs), replace=replace) as out:
+        return _run(spec, out, all_designs, backend, workers, scheduler, progress, overrides)
+
+
+MAX_WORKERS = 1024
+
+
+def check_workers(workers):
+    """``workers`` is None or a whole number in [1, :data:`MAX_WORKERS`]."""
+    if workers is None:
+        return
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
+        raise ParameterError("--workers", workers, f"a whole number in [1, {MAX_WORKERS}]")
+
+
+def _check_keep(spec):
+    """Kept trajectory columns exist (checked here when the system derives no columns after the run)."""
+    if not spec.keep.trajectories:
+        return
+    from ..core.errors import UnknownNameError
+    from ..io.run import prepare
+    from ..sim.plan import make_plan
+
+    system, scenario = prepare(spec.base)
+    if system.postprocess is not None:
+        return  # derived columns: checked on the first chunk's trajectories
+    columns = make_plan(system.plant, system.controllers, scenario).columns
+    for name in spec.keep.trajectories:
+        if name not in columns:
+            raise UnknownNameError("column in keep.trajectories", name, columns)
+
+
+def _run(spec, out, all_designs, backend, workers, scheduler, progress, overrides):
+    all_designs, todo, chunks = plan_chunks(spec, out, all_designs)
     t0 = time.perf_counter()
     counts = {"ok": 0, "failed": 0, "invalid": 0}
     bar = _Progress(len(all_designs), len(all_designs) - len(todo), enabled=progress)

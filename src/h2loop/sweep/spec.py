@@ -29,16 +29,21 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import tomllib
+import math
 from pathlib import Path
 from typing import Literal
 
 import pydantic
 
 from ..core.errors import ParameterError, ScenarioError, UnknownNameError
+from ..core.tomlfile import read_toml
 from ..io.scenario_file import ScenarioSpec, apply_overrides, flatten, scenario_from_dict
 
-__all__ = ["SweepSpec", "load_sweep", "VaryRange", "Keep"]
+__all__ = ["SweepSpec", "load_sweep", "VaryRange", "Keep", "MAX_DESIGNS"]
+
+MAX_DESIGNS = 1_000_000
+"""Most designs in one sweep (a grid's product of axis lengths, or ``samples``): each design's key and row are
+held in memory; split a larger study into several sweeps."""
 
 _TOP = ("scenario", "description", "method", "samples", "seed", "chunk_size", "set", "vary", "keep")
 
@@ -72,8 +77,8 @@ class _Head(_Strict):
     scenario: str
     description: str = ""
     method: Literal["grid", "lhs", "random"] = "grid"
-    samples: int | None = pydantic.Field(None, ge=1, le=100_000_000)
-    seed: int = 0
+    samples: int | None = pydantic.Field(None, ge=1, le=MAX_DESIGNS)
+    seed: int = pydantic.Field(0, ge=0, le=2**63 - 1)
     chunk_size: int = pydantic.Field(128, ge=1, le=1_000_000)
     set: dict = {}
     vary: dict[str, VaryRange]
@@ -106,13 +111,7 @@ class SweepSpec:
 def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
     """Read and completely validate a sweep file, the scenario it names, and every varied key's range."""
     path = Path(path)
-    try:
-        text = path.read_text()
-        data = tomllib.loads(text)
-    except OSError as e:
-        raise ScenarioError(f"cannot read sweep file {str(path)!r}: {e.strerror}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(f"{path.name} is not valid TOML: {e}") from None
+    data, text = read_toml(path, "sweep file")
     data = apply_overrides(data, overrides or {})
     for key in data:
         if key not in _TOP:
@@ -129,23 +128,23 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
                                                 for f in fields]) from None
         if err["type"] == "missing":
             raise ScenarioError(f"{path.name}: needs '{loc}'") from None
-        raise ParameterError(loc, err.get("input"), err["msg"]) from None
+        valid = " and ".join(f"{sym} {err['ctx'][op]}" for op, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"),
+                                                                      ("le", "<=")) if op in err.get("ctx", {}))
+        raise ParameterError(loc, err.get("input"), valid or err["msg"]) from None
     scen_path = (path.parent / head.scenario).resolve()
-    try:
-        scen_data = tomllib.loads(scen_path.read_text())
-    except OSError:
+    if not scen_path.exists():
         raise ParameterError("scenario", head.scenario, f"an existing scenario file (looked for {scen_path.name} "
-                             "next to the sweep file)") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(f"{scen_path.name} is not valid TOML: {e}") from None
+                             "next to the sweep file)")
+    scen_data, scen_text = read_toml(scen_path, "scenario file")
     base_data = apply_overrides(scen_data, head.set)
-    base = scenario_from_dict(base_data, source=scen_path.read_text(), name=scen_path.name)
+    base = scenario_from_dict(base_data, source=scen_text, name=scen_path.name)
     if not head.vary:
         raise ScenarioError(f"{path.name}: needs at least one [vary.\"KEY\"] table")
     if head.method != "grid" and head.samples is None:
         raise ScenarioError(f"{path.name}: method {head.method!r} needs 'samples'")
     for key, rng in head.vary.items():
         _check_range(base, key, rng, head.method)
+    _check_count(head)
     return SweepSpec(str(path), text, base, base_data, head.method, head.samples, head.seed, head.chunk_size,
                      dict(head.vary), head.keep, head.description)
 
@@ -173,3 +172,14 @@ def _check_range(base: ScenarioSpec, key: str, rng: VaryRange, method: str):
         p.check(rng.high, key)
         if rng.log and rng.low <= 0:
             raise ParameterError(f"{name}.low", rng.low, "> 0 for log-uniform sampling")
+
+
+def _check_count(head):
+    """A grid's design count (the product of its axis lengths) within :data:`MAX_DESIGNS`."""
+    if head.method != "grid":
+        return
+    sizes = [len(r.values) if r.values is not None else r.num for r in head.vary.values()]
+    n = math.prod(sizes)
+    if n > MAX_DESIGNS:
+        raise ScenarioError(f"the grid has {n} designs ({' x '.join(map(str, sizes))}); the limit is "
+                            f"{MAX_DESIGNS} per sweep: use fewer points, method = \"lhs\", or several sweeps")
