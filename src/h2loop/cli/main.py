@@ -174,6 +174,7 @@ def _cmd_params_show(args):
 
 def _cmd_sweep(args):
     from ..io import parse_overrides
+    from ..io.outdir import check_out_dir
     from ..sweep import load_sweep, run_sweep
     from ..sweep.driver import check_workers
     from .console import console
@@ -181,6 +182,7 @@ def _cmd_sweep(args):
     check_workers(args.workers)
     overrides = parse_overrides(args.overrides)
     spec = load_sweep(args.sweep, overrides)
+    check_out_dir(args.out)
     _enable_cache()
     backend = "dask" if (args.workers is not None or args.scheduler is not None) else "local"
     rep = run_sweep(spec, args.out, backend=backend, workers=args.workers, scheduler=args.scheduler,

@@ -46,12 +46,18 @@ def check_out_dir(out, replaceable: frozenset[str] | None = None) -> Path:
         raise H2loopError(f"--out {text!r}: {str(probe_in)!r} is a file, so no folder can be made under it")
     _check_writable(text, probe_in)
     if replaceable is not None and out.is_dir():
-        other = sorted(p.name for p in out.iterdir() if p.name not in replaceable)
+        other = sorted(p.name for p in out.iterdir() if p.name not in replaceable and not _temporary_of(p.name,
+                                                                                                   replaceable))
         if other:
             shown = ", ".join(other[:3]) + (", ..." if len(other) > 3 else "")
             raise H2loopError(f"--out {text!r} holds files that are not an h2loop run ({shown}); the run "
                               "replaces its output folder whole: give a new or empty folder")
     return out
+
+
+def _temporary_of(name: str, names) -> bool:
+    """Whether ``name`` is an atomic write's temporary (``.NAME.<tag>.tmp``) of one of ``names``."""
+    return name.startswith(".") and name.endswith(".tmp") and any(name.startswith(f".{n}.") for n in names)
 
 
 def _check_writable(text, folder: Path):

@@ -37,7 +37,7 @@ import pydantic
 
 from ..core.errors import ParameterError, ScenarioError, UnknownNameError
 from ..core.tomlfile import read_toml
-from ..io.scenario_file import ScenarioSpec, apply_overrides, flatten, scenario_from_dict
+from ..io.scenario_file import ScenarioSpec, _check_number_given, apply_overrides, flatten, scenario_from_dict
 
 __all__ = ["SweepSpec", "load_sweep", "VaryRange", "Keep", "MAX_DESIGNS"]
 
@@ -85,6 +85,14 @@ class _Head(_Strict):
     keep: Keep = Keep()
 
 
+_TYPE_WORDS = {"dict_type": "must be a table", "model_type": "must be a table", "string_type": "is not a string",
+               "list_type": "is not a list",
+               "float_type": "is not a number", "int_type": "is not a whole number",
+               "float_parsing": "is not a number", "int_parsing": "is not a whole number",
+               "int_from_float": "is not a whole number", "bool_type": "is not true or false",
+               "bool_parsing": "is not true or false"}
+
+
 @dataclasses.dataclass(frozen=True)
 class SweepSpec:
     """A validated sweep: the base scenario, the varied keys and their ranges, and the run options."""
@@ -128,6 +136,8 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
                                                 for f in fields]) from None
         if err["type"] == "missing":
             raise ScenarioError(f"{path.name}: needs '{loc}'") from None
+        if err["type"] in _TYPE_WORDS:
+            raise ScenarioError(f"{loc} = {err.get('input')!r} {_TYPE_WORDS[err['type']]}") from None
         valid = " and ".join(f"{sym} {err['ctx'][op]}" for op, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"),
                                                                       ("le", "<=")) if op in err.get("ctx", {}))
         raise ParameterError(loc, err.get("input"), valid or err["msg"]) from None
@@ -152,6 +162,9 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
 def _check_range(base: ScenarioSpec, key: str, rng: VaryRange, method: str):
     p = base.params.parameter(key)  # unknown key -> close-match suggestion
     name = f"vary.{key}"
+    for v in (rng.values or []) + [rng.start, rng.stop, rng.low, rng.high]:
+        if v is not None:
+            _check_number_given(p, key, v)
     if method == "grid":
         if rng.values is not None:
             if not rng.values or any(x is not None for x in (rng.start, rng.stop, rng.num)):
