@@ -1,10 +1,11 @@
 """The results of a sweep as a Parquet dataset: one file per chunk, written atomically, one row per design.
 
 ``DIR/sweep.json`` records the sweep file and its designs; ``DIR/results/part-<hash>.parquet`` holds finished
-chunks, ``<hash>`` the hash of the chunk's design keys. A chunk file appears whole or not at all, so an
-interrupted sweep resumes from the files present. A part that cannot be read (truncated, empty), lacks the
-columns of a sweep, or whose keys do not hash to its name (a file from elsewhere) is skipped by the readers and
-set aside in ``DIR/corrupt/`` by the next sweep run, which recomputes its designs.
+chunks, ``<hash>`` the hash of the chunk's design keys, each part tagged with the sweep's fingerprint. A chunk
+file appears whole or not at all, so an interrupted sweep resumes from the files present. A part that cannot be
+read (truncated, empty), lacks the columns of a sweep, was written by another sweep, or whose keys do not hash
+to its name (a file from elsewhere) is skipped by the readers and set aside in ``DIR/corrupt/`` by the next
+sweep run, which recomputes its designs.
 """
 
 from __future__ import annotations
@@ -29,23 +30,38 @@ def part_path(out_dir, keys) -> Path:
     return Path(out_dir) / "results" / f"part-{h}.parquet"
 
 
-def write_part(out_dir, rows) -> Path:
-    """Write one chunk's rows atomically; return its path."""
+def write_part(out_dir, rows, fingerprint: str = "") -> Path:
+    """Write one chunk's rows atomically, tagged with the sweep's ``fingerprint``; return its path."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     path = part_path(out_dir, [r["key"] for r in rows])
     table = pa.Table.from_pandas(pd.DataFrame(rows), preserve_index=False)
+    if fingerprint:
+        table = table.replace_schema_metadata({**(table.schema.metadata or {}), _TAG: fingerprint.encode()})
     with atomic_path(path) as tmp:
         pq.write_table(table, tmp)
     return path
+
+
+_TAG = b"h2loop sweep fingerprint"
+
+
+def recorded_fingerprint(out_dir) -> str | None:
+    """The fingerprint of the sweep that owns ``out_dir`` (from its sweep.json), or None."""
+    import json
+
+    try:
+        return json.loads((Path(out_dir) / "sweep.json").read_text()).get("fingerprint")
+    except (OSError, ValueError, AttributeError):
+        return None
 
 
 def _parts(out_dir):
     return sorted((Path(out_dir) / "results").glob("part-*.parquet"))
 
 
-def _check_part(path: Path):
+def _check_part(path: Path, fingerprint):
     """The part's keys, or the reason it cannot be used."""
     import pyarrow.parquet as pq
 
@@ -56,6 +72,9 @@ def _check_part(path: Path):
     except Exception as e:  # noqa: BLE001  (pyarrow raises several types for a damaged file)
         msg = str(e).splitlines()[0] if str(e) else type(e).__name__
         return None, f"not a readable Parquet file of a sweep ({msg[:120]})"
+    tag = (table.schema.metadata or {}).get(_TAG)
+    if fingerprint and tag is not None and tag.decode() != fingerprint:
+        return None, f"written by another sweep (fingerprint {tag.decode()}, this folder's is {fingerprint})"
     keys = table.column("key").to_pylist()
     if not keys or not all(isinstance(k, str) for k in keys) or part_path(path.parent.parent, keys) != path:
         return None, "its designs do not match its name (a file from another folder or sweep)"
@@ -68,8 +87,9 @@ def scan(out_dir, expected=None):
     ``expected``: the design keys of the sweep; a part holding any other key is bad (another sweep's file).
     """
     good, bad = [], []
+    fingerprint = recorded_fingerprint(out_dir)
     for p in _parts(out_dir):
-        keys, why = _check_part(p)
+        keys, why = _check_part(p, fingerprint)
         if keys is not None and expected is not None and not set(keys) <= expected:
             keys, why = None, "it holds designs that are not of this sweep"
         (good if keys is not None else bad).append((p, keys) if keys is not None else (p, why))

@@ -13,7 +13,7 @@ import json
 import numpy as np
 from scipy.stats import qmc
 
-__all__ = ["designs", "design_key"]
+__all__ = ["designs", "design_key", "sweep_fingerprint"]
 
 
 def _grid_values(rng):
@@ -54,3 +54,10 @@ def design_key(fingerprint: str, design: dict) -> str:
     """Stable key of a design under a scenario fingerprint."""
     payload = json.dumps({"scenario": fingerprint, "design": design}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:20]
+
+
+def sweep_fingerprint(spec) -> str:
+    """Hash of what decides a sweep's rows and columns: scenario, method, ranges, seed, samples, keep."""
+    payload = {"scenario": spec.fingerprint, "method": spec.method, "samples": spec.samples, "seed": spec.seed,
+               "vary": {k: v.model_dump() for k, v in spec.vary.items()}, "keep": spec.keep.model_dump()}
+    return hashlib.sha256(json.dumps(payload, sort_keys=True, default=repr).encode()).hexdigest()[:16]

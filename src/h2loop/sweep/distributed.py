@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from ..core.errors import H2loopError
 from .dataset import part_path, write_part
-from .designs import design_key
+from .designs import design_key, sweep_fingerprint
 
 __all__ = ["run_dask", "chunk_task", "check_scheduler"]
 
@@ -52,7 +52,7 @@ def chunk_task(sweep_path: str, overrides: dict | None, chunk: list[dict], out_d
     if path.exists():
         return pq.read_table(path, columns=["status"]).column("status").to_pylist()
     rows = run_chunk(spec, chunk)
-    write_part(out_dir, rows)
+    write_part(out_dir, rows, sweep_fingerprint(spec))
     return [r["status"] for r in rows]
 
 

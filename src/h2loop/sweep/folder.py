@@ -11,7 +11,6 @@ by a killed process of this machine is taken over.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import os
 import shutil
@@ -22,19 +21,13 @@ from ..core.errors import H2loopError
 from ..io.atomic import clean_stale, pid_alive
 from ..io.outdir import check_out_dir
 from ..io.results import write_json
+from .designs import sweep_fingerprint
 
-__all__ = ["sweep_fingerprint", "claim", "RECORD", "LOCK"]
+__all__ = ["claim", "RECORD", "LOCK"]
 
 RECORD = "sweep.json"
 LOCK = ".lock"
 _MINE = {RECORD, LOCK, "results", "corrupt"}
-
-
-def sweep_fingerprint(spec) -> str:
-    """Hash of what decides the dataset's rows and columns: scenario, method, ranges, seed, samples, keep."""
-    payload = {"scenario": spec.fingerprint, "method": spec.method, "samples": spec.samples, "seed": spec.seed,
-               "vary": {k: v.model_dump() for k, v in spec.vary.items()}, "keep": spec.keep.model_dump()}
-    return hashlib.sha256(json.dumps(payload, sort_keys=True, default=repr).encode()).hexdigest()[:16]
 
 
 def _record(spec, n_designs) -> dict:
@@ -74,7 +67,9 @@ def _check_owner(out: Path, spec, replace: bool, design_keys) -> bool:
             elif n == RECORD or _is_plot(n):
                 (out / n).unlink()
         return False
-    what = "its scenario changed" if old.get("sweep") == spec.text else "it holds another sweep"
+    scenario_changed = old.get("scenario fingerprint") not in (None, spec.fingerprint)
+    what = "its scenario or the overrides changed" if old.get("sweep") == spec.text and scenario_changed else \
+        "it holds another sweep"
     raise H2loopError(f"--out {str(out)!r} belongs to another sweep ({what}: {old.get('sweep file', '?')}, "
                       f"fingerprint {old.get('fingerprint', 'none')}); its designs would mix with these: give "
                       "another --out, or --replace to discard it")

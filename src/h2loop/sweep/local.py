@@ -8,6 +8,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 from ..io.run import prepare
 from .dataset import write_part
+from .designs import sweep_fingerprint
 from .runner import run_chunk
 
 __all__ = ["run_local"]
@@ -18,20 +19,21 @@ def run_local(spec, out_dir, chunks, workers=None):
     if not chunks:
         return
     ref = prepare(spec.base)
+    tag = sweep_fingerprint(spec)
     n = workers or min(2, os.cpu_count() or 1)
     if n <= 1 or len(chunks) == 1:
         for chunk in chunks:
             rows = run_chunk(spec, chunk, ref)
-            write_part(out_dir, rows)
+            write_part(out_dir, rows, tag)
             yield [r["status"] for r in rows]
         return
     # the first chunk alone: it compiles the batch once, and the threads then share the compiled loop
     rows = run_chunk(spec, chunks[0], ref)
-    write_part(out_dir, rows)
+    write_part(out_dir, rows, tag)
     yield [r["status"] for r in rows]
     with ThreadPoolExecutor(max_workers=n) as pool:
         pending = [pool.submit(run_chunk, spec, chunk, ref) for chunk in chunks[1:]]
         for fut in pending:
             rows = fut.result()
-            write_part(out_dir, rows)
+            write_part(out_dir, rows, tag)
             yield [r["status"] for r in rows]
