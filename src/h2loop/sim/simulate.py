@@ -71,6 +71,8 @@ def _prepare(plant, controller, scenario, plant_params, controller_params):
     else:
         cps = tuple(controller_params) if len(ctrls) != 1 or isinstance(controller_params, tuple) and \
             len(controller_params) == 1 else (controller_params,)
+        if len(ctrls) == 1 and isinstance(controller_params, tuple) and not isinstance(ctrls[0].params, tuple):
+            cps = controller_params  # a tuple for one controller whose parameters are not a tuple: one per entry
         if len(cps) != len(ctrls):
             raise H2loopError(f"controller_params has {len(cps)} entries for {len(ctrls)} controllers")
         for i, (c, given) in enumerate(zip(ctrls, cps, strict=True)):
@@ -153,12 +155,24 @@ def stack(trees):
     trees = list(trees)
     if not trees:
         raise H2loopError("stack() needs at least one parameter set")
-    def stack_leaf(*xs):
-        first = np.asarray(xs[0])
-        dtype = bool if first.dtype == np.bool_ else float
-        return jnp.asarray(np.stack([np.asarray(x, dtype=dtype) for x in xs]))
+    def stack_leaf(path, *xs):
+        try:
+            first = np.asarray(xs[0])
+            dtype = bool if first.dtype == np.bool_ else float
+            return jnp.asarray(np.stack([np.asarray(x, dtype=dtype) for x in xs]))
+        except (TypeError, ValueError):
+            bad = next((x for x in xs if not _is_number(x)), xs[0])
+            raise H2loopError(f"stack(): {jax.tree_util.keystr(path)} = {bad!r} is not a number (valid: numbers or "
+                              "arrays of one shape across the designs)") from None
 
-    return jax.tree_util.tree_map(stack_leaf, *trees)
+    return jax.tree_util.tree_map_with_path(stack_leaf, *trees)
+
+
+def _is_number(x) -> bool:
+    try:
+        return np.asarray(x).dtype.kind in "biuf"
+    except (TypeError, ValueError):
+        return False
 
 
 def status_message(code: int) -> str:

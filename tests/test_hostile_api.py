@@ -1,0 +1,92 @@
+"""The Python API checks what it is given: parameter pytrees passed to ``simulate``/``batch`` must have the
+keys of the defaults and hold numbers, and every scenario signal must be used or logged; each mistake is an
+h2loop error naming the key and what is valid.
+
+Oracle: the defaults' pytrees (``plant.params``, ``controller.params``) define the valid keys; a correct
+override still changes the result (kp = 3 differs from the default kp = 1.5), so the checks reject only
+mistakes.
+"""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import h2loop
+from h2loop.core.errors import H2loopError, UnknownNameError
+from h2loop.core.signal import Constant
+from h2loop.io import load_scenario
+from h2loop.io.run import prepare
+from h2loop.sim import stack
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def loop():
+    spec = load_scenario(ROOT / "scenarios" / "first_order_pi.toml", {"simulation.duration": 5.0})
+    return prepare(spec)
+
+
+def _ctrl(loop, **change):
+    params = dict(loop[0].controllers[0].params)
+    for k, v in change.items():
+        if v is None:
+            params.pop(k)
+        else:
+            params[k] = v
+    return params
+
+
+CASES = [
+    ("unknown controller key", lambda s: {"controller_params": _ctrl(s, kpp=3.0)}, UnknownNameError,
+     "unknown key in controller_params (PID) 'kpp'; did you mean 'kp'?"),
+    ("missing controller key", lambda s: {"controller_params": _ctrl(s, kp=None)}, H2loopError,
+     "controller_params (PID) lacks the key 'kp'; it needs every key of the default: kd, ki, kp"),
+    ("string value", lambda s: {"controller_params": _ctrl(s, kp="abc")}, H2loopError,
+     "controller_params (PID)['kp'] = 'abc' is not a number"),
+    ("None value", lambda s: {"controller_params": _ctrl(s, kp=object())}, H2loopError, "is not a number"),
+    ("unknown plant key", lambda s: {"plant_params": dict(s[0].plant.params, E=1.0)}, UnknownNameError,
+     "unknown key in plant_params (LinearPlant) 'E'; known: A, B, C, D"),
+    ("plant params not a dict", lambda s: {"plant_params": 3.0}, H2loopError, "plant_params (LinearPlant)"),
+    ("too many controller entries", lambda s: {"controller_params": (_ctrl(s), _ctrl(s))}, H2loopError,
+     "controller_params has 2 entries for 1 controllers"),
+]
+
+
+@pytest.mark.parametrize("name,kwargs,exc,hint", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("fn", ["simulate", "batch"])
+def test_bad_parameter_pytrees_are_named(loop, name, kwargs, exc, hint, fn):
+    system, scenario = loop
+    kw = kwargs(loop)
+    with pytest.raises(exc) as e:
+        if fn == "batch":  # a batch of two identical designs (stack() checks the leaves)
+            kw = {k: stack([v, v]) if isinstance(v, dict) else v for k, v in kw.items()}
+        getattr(h2loop, fn)(system.plant, system.controllers, scenario, **kw)
+    if fn == "batch" and "is not a number" in hint:
+        hint = "['kp'] = "
+    assert hint in str(e.value)
+
+
+def test_a_correct_override_still_changes_the_result(loop):
+    system, scenario = loop
+    base = h2loop.simulate(system.plant, system.controllers, scenario)
+    faster = h2loop.simulate(system.plant, system.controllers, scenario, controller_params=_ctrl(loop, kp=3.0))
+    assert not np.allclose(base["control input [-]"], faster["control input [-]"])
+    both = h2loop.batch(system.plant, system.controllers, scenario,
+                        controller_params=stack([_ctrl(loop), _ctrl(loop, kp=3.0)]))
+    np.testing.assert_array_equal(both["control input [-]"][1], faster["control input [-]"])
+
+
+def test_a_signal_that_would_be_ignored_is_refused_and_a_new_one_is_logged(loop):
+    system, scenario = loop
+    shadowed = dict(scenario.signals, output=Constant(1.0))  # the state 'output [-]' hides it
+    with pytest.raises(H2loopError, match="signal 'output' of the scenario would be ignored"):
+        h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=shadowed))
+    typo = {k: v for k, v in scenario.signals.items() if k != "reference"} | {"refrence": Constant(1.0)}
+    with pytest.raises(UnknownNameError, match="did you mean 'refrence'"):  # the PI reads 'reference'
+        h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=typo))
+    extra = dict(scenario.signals, wind=Constant(2.0))
+    tr = h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=extra))
+    assert np.all(tr["wind [-]"] == 2.0)
