@@ -33,6 +33,7 @@ def _no_simulation(monkeypatch):
 
     monkeypatch.setattr(h2loop.io, "run_spec", fail)
     monkeypatch.setattr("h2loop.sweep.run_sweep", fail)
+    monkeypatch.setattr("h2loop.cli.reproduce.reproduce", fail)
 
 
 def _bad_outs(tmp_path):
@@ -45,12 +46,13 @@ def _bad_outs(tmp_path):
     return [c for c in cases if not c[0].startswith(("/dev", "/proc")) or Path(c[0]).parent.exists()]
 
 
-@pytest.mark.parametrize("cmd", ["run", "sweep"])
+@pytest.mark.parametrize("cmd", ["run", "sweep", "reproduce", "demo"])
 def test_bad_out_is_refused_before_simulating(cmd, tmp_path, capsys, monkeypatch):
     _no_simulation(monkeypatch)
-    src = SCEN if cmd == "run" else ROOT / "sweeps" / "first_order_pi_gains.toml"
+    src = {"run": [str(SCEN)], "sweep": [str(ROOT / "sweeps" / "first_order_pi_gains.toml")],
+           "reproduce": ["hung2020", "--quick"], "demo": ["--quick"]}[cmd]
     for out, hint in _bad_outs(tmp_path):
-        assert main([cmd, str(src), "--out", out]) == 2, out
+        assert main([cmd, *src, "--out", out]) == 2, out
         err = capsys.readouterr().err
         assert hint in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err, (out, err)
     assert (tmp_path / "a_file").read_text() == "mine\n"

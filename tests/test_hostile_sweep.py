@@ -90,8 +90,15 @@ def test_a_second_writer_is_refused_and_a_stale_lock_taken_over(tmp_path, capsys
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
     (out / ".lock").write_text(f"{dead.pid} {os.uname().nodename}\n")
+    # and a temporary part left by that killed writer (the name atomic writes give: pid, host hash, random)
+    from h2loop.io.atomic import _HOST
+
+    (out / "results").mkdir()
+    stale = out / "results" / f".part-0123456789abcdef.parquet.{dead.pid}-{_HOST}-00000000.tmp"
+    stale.write_bytes(b"PAR1 half")
     assert main(["sweep", str(p), "--out", str(out), "--no-progress"]) == 0
     assert not (out / ".lock").exists() and len(read_results(out)) == 4
+    assert not stale.exists() and not list((out / "results").glob(".*"))
 
 
 def test_a_non_sweep_folder_is_not_used(tmp_path, capsys):
@@ -182,3 +189,29 @@ def test_run_sweep_api_checks_workers_and_backend(tmp_path):
         with pytest.raises(H2loopError):
             run_sweep(spec, tmp_path / "o", progress=False, **kw)
     assert not (tmp_path / "o").exists()
+
+
+def test_a_full_disk_mid_sweep_keeps_whole_parts_and_a_rerun_finishes(tmp_path, capsys, monkeypatch):
+    import errno
+
+    import h2loop.sweep.local as local
+
+    p = _sweep(tmp_path, KP)
+    out = tmp_path / "o"
+    real, calls = local.write_part, []
+
+    def second_fails(*a, **k):
+        calls.append(1)
+        if len(calls) == 2:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real(*a, **k)
+
+    monkeypatch.setattr(local, "write_part", second_fails)
+    _one_line(capsys, main(["sweep", str(p), "--out", str(out), "--no-progress"]), "No space left on device")
+    assert len(read_results(out)) == 2 and not list((out / "results").glob(".*"))
+    assert not (out / ".lock").exists()
+    monkeypatch.undo()
+    assert main(["sweep", str(p), "--out", str(out), "--no-progress"]) == 0
+    assert "2 already done, 2 computed" in capsys.readouterr().out
+    df = read_results(out)
+    assert set(df["key"]) == _keys_of(p) and df["key"].is_unique

@@ -230,8 +230,11 @@ def _cmd_sweep_plot(args):
         if axis not in params:
             raise UnknownNameError("varied parameter", axis, params)
     out = Path(args.dir)
-    h = heatmap(df, args.x, args.y, args.metric, out / f"heatmap_{_safe(args.metric)}.png")
-    pc = parallel_coordinates(df, params, args.metric, out / f"parallel_{_safe(args.metric)}.png")
+    try:
+        h = heatmap(df, args.x, args.y, args.metric, out / f"heatmap_{_safe(args.metric)}.png")
+        pc = parallel_coordinates(df, params, args.metric, out / f"parallel_{_safe(args.metric)}.png")
+    except OSError as e:
+        raise H2loopError(f"cannot write the plots into {str(out)!r}: {e.strerror or e}") from None
     console.print(f"{h}\n{pc}")
     return 0
 
@@ -251,16 +254,20 @@ def _safe(name):
 
 
 def _cmd_reproduce(args):
+    from ..io.outdir import check_out_dir
     from .reproduce import reproduce
 
+    check_out_dir(args.out)
     _enable_cache()
     reproduce(args.study, args.out, quick=args.quick)
     return 0
 
 
 def _cmd_demo(args):
+    from ..io.outdir import check_out_dir
     from .reproduce import reproduce
 
+    check_out_dir(args.out)
     _enable_cache()
     reproduce("all", args.out, quick=args.quick)
     return 0

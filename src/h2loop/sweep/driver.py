@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import time
 
-from ..core.errors import ParameterError
+from ..core.errors import H2loopError, ParameterError
 from .dataset import scan, set_aside
 from .designs import design_key, designs
 from .folder import claim
@@ -72,7 +72,11 @@ def run_sweep(spec, out_dir, *, backend: str = "local", workers: int | None = No
     keys = {design_key(spec.fingerprint, d) for d in all_designs}
     _check_keep(spec)
     with claim(out_dir, spec, keys, len(all_designs), replace=replace) as out:
-        return _run(spec, out, all_designs, backend, workers, scheduler, progress, overrides)
+        try:
+            return _run(spec, out, all_designs, backend, workers, scheduler, progress, overrides)
+        except OSError as e:  # a full disk, a folder made read-only meanwhile: the parts written are whole
+            raise H2loopError(f"cannot write into {str(out)!r}: {e.strerror or e}; the designs recorded so far "
+                              "are kept and a re-run finishes the sweep") from None
 
 
 MAX_WORKERS = 1024
