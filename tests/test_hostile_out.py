@@ -81,6 +81,14 @@ def test_a_folder_with_the_users_files_is_not_replaced(tmp_path, capsys, monkeyp
     assert _snapshot(out) == {"thesis.tex": b"keep me"}
 
 
+def test_the_current_folder_is_not_replaced(tmp_path, capsys, monkeypatch):
+    _no_simulation(monkeypatch)
+    monkeypatch.chdir(tmp_path)
+    for out in (".", str(tmp_path), str(tmp_path.parent)):
+        assert main(["run", str(SCEN), "--out", out]) == 2
+        assert "is the current folder (or holds it)" in capsys.readouterr().err
+
+
 def test_rerun_replaces_the_set_as_a_whole_and_a_failed_rerun_changes_nothing(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     assert main(["run", str(SCEN), "--out", str(out), *FAST]) == 0

@@ -46,6 +46,10 @@ def check_out_dir(out, replaceable: frozenset[str] | None = None) -> Path:
         raise H2loopError(f"--out {text!r}: {str(probe_in)!r} is a file, so no folder can be made under it")
     _check_writable(text, probe_in)
     if replaceable is not None and out.is_dir():
+        here, target = Path.cwd().resolve(), out.resolve()
+        if target == here or target in here.parents:
+            raise H2loopError(f"--out {text!r} is the current folder (or holds it): the run replaces its output "
+                              "folder whole; give a subfolder, e.g. --out out")
         other = sorted(p.name for p in out.iterdir() if p.name not in replaceable and not _temporary_of(p.name,
                                                                                                    replaceable))
         if other:

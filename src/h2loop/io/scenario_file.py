@@ -28,6 +28,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import reprlib
 import tomllib
 from pathlib import Path
 from typing import Literal
@@ -235,7 +236,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
     ps = param_registry.load(data["params"])
     for section, example in _TABLES.items():
         if section in data and not isinstance(data[section], dict):
-            raise ScenarioError(f"{name}: {section} = {data[section]!r} must be a table, e.g. {example}")
+            raise ScenarioError(f"{name}: {section} = {reprlib.repr(data[section])} must be a table, e.g. {example}")
     overrides = {}
     for section in ("plant", "controller"):
         for key, value in flatten(data.get(section, {}), section):
