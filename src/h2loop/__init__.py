@@ -21,6 +21,7 @@ _EXPORTS = {
     "AbstractController": "core", "AbstractPlant": "core", "H2loopError": "core", "ParameterError": "core",
     "ParameterSet": "core", "Scenario": "core", "SolverOptions": "core", "Trajectory": "core",
     "Variable": "core", "batch": "sim", "simulate": "sim", "connect": "core", "Param": "core",
+    "fit": "fitting",
 }
 __all__ = sorted(_EXPORTS)
 

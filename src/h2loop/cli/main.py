@@ -1,4 +1,4 @@
-"""The ``h2loop`` command: run, params, reproduce, demo.
+"""The ``h2loop`` command: run, params, sweep, fit, reproduce, demo.
 
 User mistakes (bad files, keys, values) print one line ``h2loop: error: ...`` and exit with status 2, with no
 traceback and nothing written to ``--out``.
@@ -61,6 +61,15 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--replace", action="store_true", help="discard the results of another sweep in --out "
                     "(without it, a folder holding another sweep is refused)")
     sw.set_defaults(func=_cmd_sweep)
+
+    f = sub.add_parser("fit", help="fit parameters to measured data", description="Fit the free parameters "
+                       "of a fit file to its measured data by Levenberg-Marquardt with exact gradients through "
+                       "the closed loop; write fit.json, fit.png and parameters.toml (the fitted set) to --out.")
+    f.add_argument("fit", help="fit file (TOML)")
+    f.add_argument("--out", required=True, help="output folder")
+    f.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a key of the fit file, e.g. options.starts=16 (repeatable)")
+    f.set_defaults(func=_cmd_fit)
 
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
                        description="Reproduce all studies into one report and print where it is.")
@@ -144,6 +153,32 @@ def _cmd_run(args):
                   f"{summary['wall time [s]']:.2f} s ({summary['solver']})")
     for name, path in paths.items():
         console.print(f"  {name:20s} {path}")
+    return 0
+
+
+def _cmd_fit(args):
+    import time
+    from pathlib import Path
+
+    from ..fitting import fit, load_fit
+    from ..fitting.output import check_fit_out
+    from ..io import parse_overrides
+    from .console import console
+
+    spec = load_fit(args.fit, parse_overrides(args.overrides))
+    check_fit_out(args.out)
+    _enable_cache()
+    t0 = time.perf_counter()
+    with console.status(f"fitting {Path(args.fit).name} ..."):
+        res = fit(spec, args.out)
+    console.print(f"[bold]{Path(args.fit).name}[/]: {res.status} after {res.iterations} iterations, cost "
+                  f"{res.cost:.6g} ({time.perf_counter() - t0:.1f} s)")
+    for key, v, (lo, hi) in zip(res.keys, res.values, res.ci95, strict=True):
+        console.print(f"  {key} = {v:.6g}   95 % CI [{lo:.6g}, {hi:.6g}]", markup=False)
+    for w in res.warnings:
+        print(f"h2loop: warning: {w}", file=sys.stderr)
+    for name in ("fit.json", "fit.png", "parameters.toml"):
+        console.print(f"  {name:20s} {Path(args.out) / name}")
     return 0
 
 

@@ -2,7 +2,8 @@
 
 Format::
 
-    params = "hung2020"            # parameter set (required); it names the system
+    params = "hung2020"            # parameter set (required): a registered name or a file ("my_set.toml",
+                                   # relative to this file, e.g. one written by h2loop fit); it names the system
     description = "one line"
     [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
     cells = 40
@@ -231,6 +232,17 @@ def _check_number_given(p, key, value):
         raise ScenarioError(f"{key} = {value!r} is not a number: valid is {p.valid}")
 
 
+def _parameter_set(name: str, base) -> ParameterSet:
+    """A registered set by name, or a parameter-set file (``"fitted.toml"``, relative to the scenario file)."""
+    if not name.endswith(".toml"):
+        return param_registry.load(name)
+    path = (Path(base) if base is not None else Path.cwd()) / name
+    if not path.is_file():
+        raise ParameterError("params", name, f"a registered set ({', '.join(param_registry.names())}) or an "
+                             f"existing parameter-set file (looked for {path.name} next to the scenario file)")
+    return ParameterSet.from_toml(path)
+
+
 def load_scenario(path, overrides: dict | None = None) -> ScenarioSpec:
     """Read and completely validate a scenario file (plus ``--set`` overrides)."""
     path = Path(path)
@@ -249,7 +261,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
                             f"({', '.join(param_registry.names())})")
     if not isinstance(data["params"], str):
         raise ParameterError("params", data["params"], "the name of a parameter set")
-    ps = param_registry.load(data["params"])
+    ps = _parameter_set(data["params"], base)
     for section, example in _TABLES.items():
         if section in data and not isinstance(data[section], dict):
             raise ScenarioError(f"{name}: {section} = {reprlib.repr(data[section])} must be a table, e.g. {example}")

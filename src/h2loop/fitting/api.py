@@ -1,0 +1,77 @@
+"""``h2loop.fit``: a fit file (or a built system and data) → fitted parameters with intervals.
+
+The path is the scenario's own: the fit file names a scenario, the scenario its parameter set, the set its
+system; the free keys are numbers of that system's binding, the matched columns its trajectory's.
+"""
+
+from __future__ import annotations
+
+from ..io.run import prepare
+from ..io.table_signal import read_table
+from .problem import make_problem
+from .result import FitResult
+from .solve import solve
+from .spec import FitSpec, load_fit
+from .stats import identifiability
+
+__all__ = ["fit", "fit_system"]
+
+
+def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
+    """Fit the free parameters of a fit file to its data; with ``out``, write the fit folder.
+
+    Parameters
+    ----------
+    fit_file : str, Path or FitSpec
+        The fit file (format in :mod:`h2loop.fitting.spec`), or one already loaded with :func:`load_fit`.
+    out : str or Path, optional
+        Folder for ``fit.json``, ``fit.png`` and ``parameters.toml`` (the fitted parameter set, tag ``C``),
+        written as one set (nothing is written when the fit fails).
+    overrides : dict, optional
+        Dotted keys of the fit file to replace (``{"options.starts": 8}``).
+
+    Returns
+    -------
+    FitResult
+    """
+    spec = fit_file if isinstance(fit_file, FitSpec) else load_fit(fit_file, overrides)
+    if out is not None:
+        from .output import check_fit_out
+
+        check_fit_out(out)
+    system, scenario = prepare(spec.base)
+    data = read_table(spec.data_path, ["time [s]", *spec.match])
+    o = spec.options
+    result = fit_system(system, scenario, data, spec.free, spec.match, starts=o.starts, seed=o.seed,
+                        max_steps=o.max_steps, rtol=o.rtol, atol=o.atol)
+    if out is not None:
+        from .output import write_fit
+
+        write_fit(out, spec, result)
+    return result
+
+
+def fit_system(system, scenario, data: dict, free: dict, match: dict, *, starts: int = 1, seed: int = 0,
+               max_steps: int = 200, rtol: float = 1e-8, atol: float = 1e-10) -> FitResult:
+    """Fit ``free`` parameters of a built ``system`` so that its ``match`` columns follow ``data``.
+
+    Parameters
+    ----------
+    system : System
+        A built system with a parameter binding (``h2loop.systems.build``).
+    scenario : Scenario
+        The run, with the system's signals and initial state (``h2loop.io.run.prepare``).
+    data : dict
+        ``"time [s]"`` and each matched column (arrays of one length, times within the run).
+    free : dict
+        ``key -> (start, lo, hi)`` (bounds may be ``±inf``), start strictly inside.
+    match : dict
+        ``column label -> weight``.
+    starts, seed, max_steps, rtol, atol
+        Multistart count and seed of the Latin hypercube; the optimiser's step limit and tolerances.
+    """
+    problem = make_problem(system, scenario, free, match, data)
+    sol = solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
+    st = identifiability(problem.keys, sol.theta, sol.residuals, sol.jacobian)
+    return FitResult(problem.keys, sol.theta, problem.start, st["ci95"], st["correlation"], sol.cost,
+                     sol.iterations, sol.status, st["warnings"], st, problem, sol)

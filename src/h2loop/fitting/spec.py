@@ -1,0 +1,176 @@
+"""Fit files (TOML): a scenario, measured data, the parameters to fit and the columns to match.
+
+Format::
+
+    scenario = "flat.toml"          # relative to the fit file; any scenario h2loop runs
+    data = "ride.csv"               # CSV or Parquet with "time [s]" and the measured columns
+    description = "coast-down of my bicycle"
+    [set]                           # optional overrides of the scenario, as in sweep files
+    "simulation.duration" = 60.0
+    [free."plant.bike.drag_area"]   # parameters to fit; bounds default to the parameter set's range
+    start = 0.4                     # default: the scenario's value
+    min = 0.1                       # optional, within the parameter's valid range
+    max = 1.5
+    [match."speed [m/s]"]           # trajectory columns compared with the data (interpolated to its times)
+    weight = 1.0                    # residual = weight * (simulated - measured)
+    [options]
+    starts = 1                      # > 1: a Latin hypercube of starts within the bounds, solved vmapped
+    seed = 0
+    max_steps = 200                 # Levenberg-Marquardt iterations
+    rtol = 1e-8                     # convergence tolerances (relative/absolute) of the optimiser
+    atol = 1e-10
+
+Everything is validated before anything runs: an unknown key gets a close-match suggestion, a value out of
+range names the key, the value and the valid range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import pydantic
+
+from ..core.errors import ParameterError, ScenarioError, UnknownNameError
+from ..core.tomlfile import read_toml
+from ..io.scenario_file import ScenarioSpec, apply_overrides, scenario_from_dict
+
+__all__ = ["FitSpec", "Free", "load_fit", "free_bounds", "MAX_STARTS"]
+
+MAX_STARTS = 4096
+"""Most starts of one multistart fit (each is one design of a vmapped solve)."""
+
+_TOP = ("scenario", "data", "description", "set", "free", "match", "options")
+
+
+class _Strict(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="forbid")
+
+
+class Free(_Strict):
+    """``[free.KEY]``: start value and optional bounds of a fitted parameter."""
+
+    start: float | None = None
+    min: float | None = None
+    max: float | None = None
+
+
+class Match(_Strict):
+    """``[match.COLUMN]``: the weight of that column's residuals."""
+
+    weight: float = pydantic.Field(1.0, gt=0, le=1e12)
+
+
+class Options(_Strict):
+    """``[options]``: multistart and the optimiser's limits."""
+
+    starts: int = pydantic.Field(1, ge=1, le=MAX_STARTS)
+    seed: int = pydantic.Field(0, ge=0, le=2**63 - 1)
+    max_steps: int = pydantic.Field(200, ge=1, le=100_000)
+    rtol: float = pydantic.Field(1e-8, gt=0, le=1)
+    atol: float = pydantic.Field(1e-10, gt=0, le=1)
+
+
+class _Head(_Strict):
+    scenario: str
+    data: str
+    description: str = ""
+    set: dict = {}
+    free: dict[str, Free]
+    match: dict[str, Match]
+    options: Options = Options()
+
+
+_TYPE_WORDS = {"dict_type": "must be a table", "model_type": "must be a table", "string_type": "is not a string",
+               "float_type": "is not a number", "int_type": "is not a whole number",
+               "float_parsing": "is not a number", "int_parsing": "is not a whole number",
+               "int_from_float": "is not a whole number"}
+_MODELS = {"free": Free, "match": Match, "options": Options}
+
+
+@dataclasses.dataclass(frozen=True)
+class FitSpec:
+    """A validated fit file: the base scenario, the data file, the free parameters with bounds, the matches."""
+
+    path: str
+    text: str
+    base: ScenarioSpec
+    data_path: Path
+    free: dict  # key -> (start, lo, hi), lo/hi may be +-inf
+    match: dict  # column -> weight
+    options: Options
+    description: str
+
+
+def load_fit(path, overrides: dict | None = None) -> FitSpec:
+    """Read and completely validate a fit file, the scenario it names and every free parameter's range."""
+    path = Path(path)
+    data, text = read_toml(path, "fit file")
+    data = apply_overrides(data, overrides or {})
+    for key in data:
+        if key not in _TOP:
+            raise UnknownNameError("top-level key of a fit file", key, _TOP)
+    head = _validate(path, data)
+    scen_path = (path.parent / head.scenario).resolve()
+    if not scen_path.is_file():
+        raise ParameterError("scenario", head.scenario, f"an existing scenario file (looked for {scen_path.name} "
+                             "next to the fit file)")
+    data_path = (path.parent / head.data).resolve()
+    if not data_path.is_file():
+        raise ParameterError("data", head.data, f"an existing CSV or Parquet file (looked for {data_path.name} "
+                             "next to the fit file)")
+    scen_data, scen_text = read_toml(scen_path, "scenario file")
+    base = scenario_from_dict(apply_overrides(scen_data, head.set), source=scen_text, name=scen_path.name,
+                              base=scen_path.parent)
+    if not head.free:
+        raise ScenarioError(f"{path.name}: needs at least one [free.\"KEY\"] table")
+    if not head.match:
+        raise ScenarioError(f"{path.name}: needs at least one [match.\"COLUMN\"] table")
+    free = {key: free_bounds(base.params, key, f) for key, f in head.free.items()}
+    match = {col: m.weight for col, m in head.match.items()}
+    return FitSpec(str(path), text, base, data_path, free, match, head.options, head.description)
+
+
+def _validate(path: Path, data: dict) -> _Head:
+    try:
+        return _Head.model_validate(data)
+    except pydantic.ValidationError as e:
+        err = e.errors()[0]
+        loc = ".".join(str(x) for x in err["loc"])
+        if err["type"] == "extra_forbidden":
+            model = _MODELS.get(loc.split(".")[0], _Head)
+            stem = loc.rsplit(".", 1)[0] + "." if "." in loc else ""
+            raise UnknownNameError("key", loc, [stem + f for f in model.model_fields]) from None
+        if err["type"] == "missing":
+            raise ScenarioError(f"{path.name}: needs '{loc}'") from None
+        if err["type"] in _TYPE_WORDS:
+            raise ScenarioError(f"{loc} = {err.get('input')!r} {_TYPE_WORDS[err['type']]}") from None
+        ctx = err.get("ctx", {})
+        valid = " and ".join(f"{sym} {ctx[op]}" for op, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"),
+                                                               ("le", "<=")) if op in ctx)
+        raise ParameterError(loc, err.get("input"), valid or err["msg"]) from None
+
+
+def free_bounds(params, key: str, free: Free) -> tuple[float, float, float]:
+    """``(start, lo, hi)`` of a free parameter: bounds within its valid range, the start strictly inside."""
+    p = params.parameter(key)  # unknown key -> close-match suggestion
+    if p.choices is not None or isinstance(p.value, bool | str | list) or p.integer:
+        raise ParameterError(f"free.{key}", p.value, "a real-valued parameter (not a choice, flag, integer "
+                             "or table)")
+    lo = -math.inf if p.min is None else float(p.min)
+    hi = math.inf if p.max is None else float(p.max)
+    for name, v in (("min", free.min), ("max", free.max), ("start", free.start)):
+        if v is not None and not math.isfinite(v):
+            raise ParameterError(f"free.{key}.{name}", v, "a finite number")
+        if v is not None:
+            p.check(v, f"free.{key}.{name}")
+    lo = lo if free.min is None else free.min
+    hi = hi if free.max is None else free.max
+    if not lo < hi:
+        raise ParameterError(f"free.{key}.max", hi, f"> its min {lo:g}")
+    start = float(p.value) if free.start is None else free.start
+    if not lo < start < hi:
+        raise ParameterError(f"free.{key}.start", start, f"strictly between the bounds ({lo:g}, {hi:g}); "
+                             "give start (or min/max) in the [free] table")
+    return start, lo, hi
