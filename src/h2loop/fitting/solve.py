@@ -60,9 +60,13 @@ def _status(result) -> str:
 
     if bool(result == optx.RESULTS.successful):
         return "converged"
-    if bool(result == optx.RESULTS.max_steps_reached):
-        return "max_steps reached (raise [options] max_steps)"
-    return "failed: the optimiser stopped without converging (nonlinear divergence or a singular system)"
+    for name, text in (("nonlinear_max_steps_reached", "max_steps reached (raise [options] max_steps, or "
+                        "start closer)"), ("nonlinear_divergence", "failed: the iteration diverged"),
+                       ("singular", "failed: a singular linear system (parameters the data do not determine)"),
+                       ("nonfinite", "failed: non-finite residuals (the simulation failed at the trial values)")):
+        if bool(result == getattr(optx.RESULTS, name)):
+            return text
+    return "failed: the optimiser stopped without converging"
 
 
 def solve(problem: Problem, starts: int = 1, seed: int = 0, max_steps: int = 200, rtol: float = 1e-8,
