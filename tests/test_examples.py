@@ -18,7 +18,9 @@ EXPECT = {"polarization_curve.py": ["OCV 0.983 V/cell", "efficiency 48.0 %"],
           "sweep_1000_designs.py": ["1000 designs: 1000 computed"],
           # reformer spec section 11: structure 1 lambda11 0.787, CN 5.74; structure 4 CN 928
           "rga_table.py": ["0.787", "5.74", "928.07"],
-          "pid_vs_lqr.py": ["pid", "lqr", "fuzzy_pid"]}
+          "pid_vs_lqr.py": ["pid", "lqr", "fuzzy_pid"],
+          # synthetic data from known values: each must lie inside its 95 % interval
+          "fit_coast_down.py": ["converged", "truth 0.42 (inside)", "truth 0.0068 (inside)"]}
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
