@@ -20,7 +20,8 @@ EXPECT = {"polarization_curve.py": ["OCV 0.983 V/cell", "efficiency 48.0 %"],
           "rga_table.py": ["0.787", "5.74", "928.07"],
           "pid_vs_lqr.py": ["pid", "lqr", "fuzzy_pid"],
           # synthetic data from known values: each must lie inside its 95 % interval
-          "fit_coast_down.py": ["converged", "truth 0.42 (inside)", "truth 0.0068 (inside)"]}
+          "fit_coast_down.py": ["converged", "truth 0.42 (inside)", "truth 0.0068 (inside)"],
+          "fit_polarisation.py": ["converged", "truth 3e-06 (inside)", "truth 0.12 (inside)", "truth 1.6 (inside)"]}
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
