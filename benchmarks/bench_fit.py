@@ -143,9 +143,11 @@ def main():
     if "--no-process" not in sys.argv:
         recs += processes()
     print_table(recs)
+    print("(gradient rows: CPU seconds in the wall column; process rows: wall, CPU beside)")
     for r in recs:
         ratio = r.get("ratio_to_forward", r.get("ratio_to_run"))
-        print(f"{r['implementation']:28s} {ratio:6.1f}x")
+        cpu = f"  CPU {r['cpu_s']:.1f} s" if "cpu_s" in r else ""
+        print(f"{r['implementation']:28s} {ratio:6.1f}x{cpu}")
     return recs
 
 
