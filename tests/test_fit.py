@@ -102,6 +102,22 @@ def test_unidentifiable_pair_is_warned():
     np.testing.assert_allclose(res["line.a"] + res["line.c"], _closed_form(t, y)[0][0], rtol=1e-6)
 
 
+def test_fit_where_the_simulation_fails_raises():
+    """``dx/dt = log(b)`` is NaN for every ``b < 0``: no step out of the bounds (-10, -0.1) helps."""
+    from h2loop.core.errors import SimulationError
+
+    class _Log(_Line):
+        def f(self, t, x, u, p):
+            return jnp.reshape(jnp.log(p["b"]), (1,))
+
+    system = System(_Log({"a": 0.0, "b": 1.0}), binding=Binding.of([(0, (), "line", _Log.parameters)]))
+    t, y = _line_data()
+    scen = Scenario(10.0, {}, {}, SolverOptions("rk4", 0.25), 0.25)
+    with pytest.raises(SimulationError, match="not finite.*line.b"):
+        fit_system(system, scen, {"time [s]": t, "position [m]": y}, {"line.b": (-1.0, -10.0, -0.1)},
+                   {"position [m]": 1.0}, max_steps=5)
+
+
 def _bicycle(duration, overrides=None):
     from h2loop.io.run import prepare
     from h2loop.io.scenario_file import load_scenario

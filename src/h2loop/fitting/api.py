@@ -6,6 +6,8 @@ system; the free keys are numbers of that system's binding, the matched columns 
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..io.run import prepare
 from ..io.table_signal import read_table
 from .problem import make_problem
@@ -72,6 +74,19 @@ def fit_system(system, scenario, data: dict, free: dict, match: dict, *, starts:
     """
     problem = make_problem(system, scenario, free, match, data)
     sol = solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
+    _check_finite(problem, sol)
     st = identifiability(problem.keys, sol.theta, sol.residuals, sol.jacobian)
     return FitResult(problem.keys, sol.theta, problem.start, st["ci95"], st["correlation"], sol.cost,
                      sol.iterations, sol.status, st["warnings"], st, problem, sol)
+
+
+def _check_finite(problem, sol):
+    """No answer from a simulation that failed: every start ended where the run is not finite."""
+    from ..core.errors import SimulationError
+    from .problem import NONFINITE_RESIDUAL
+
+    bad = ~np.isfinite(sol.residuals) | (np.abs(sol.residuals) >= NONFINITE_RESIDUAL)
+    if np.any(bad) or not np.all(np.isfinite(sol.jacobian)):
+        values = ", ".join(f"{k} = {v:.6g}" for k, v in zip(problem.keys, sol.theta, strict=True))
+        raise SimulationError(f"the fit ended where the simulation is not finite ({values}): check the starts "
+                              "and bounds of the free parameters ([free.KEY] start, min, max)")
