@@ -82,6 +82,37 @@ def test_linear_model_matches_closed_form_least_squares(starts):
     assert not res.warnings
 
 
+def test_scalar_targets_join_the_closed_form(tmp_path):
+    """Targets on the final value (``a + 10 b``) and the mean of the logged samples (``a + 5 b``, 41 samples
+    on [0, 10]) are two more weighted rows of the same linear least-squares problem."""
+    t, y = _line_data()
+    scen = Scenario(10.0, {}, {}, SolverOptions("rk4", 0.25), 0.25)
+    free = {"line.a": (0.0, -math.inf, math.inf), "line.b": (0.5, -10.0, 10.0)}
+    targets = {"end": ("position [m]", "final", -5.0, 3.0), "mean": ("position [m]", "mean", -2.0, 2.0)}
+    res = fit_system(_line_system(), scen, {"time [s]": t, "position [m]": y}, free, {"position [m]": 1.0},
+                     targets=targets)
+    X = np.vstack([np.stack([np.ones_like(t), t], axis=1), [[3.0, 30.0], [2.0, 10.0]]])
+    Y = np.concatenate([y, [-15.0, -4.0]])
+    beta, *_ = np.linalg.lstsq(X, Y, rcond=None)
+    r = Y - X @ beta
+    cov = (r @ r / (len(Y) - 2)) * np.linalg.inv(X.T @ X)
+    half = student_t.ppf(0.975, len(Y) - 2) * np.sqrt(np.diag(cov))
+    np.testing.assert_allclose(res.values, beta, rtol=1e-7)
+    np.testing.assert_allclose(res.ci95, np.stack([beta - half, beta + half], axis=1), rtol=1e-6)
+    from h2loop.fitting.figure import fit_figure
+
+    assert fit_figure(res, tmp_path / "fit.png").stat().st_size > 10_000  # data panel and targets panel
+
+
+def test_targets_only():
+    """No data: final ``10 b`` and mean ``5 b`` (``a = 0``) aim at 4 and 3; least squares gives
+    ``b = (10*4 + 5*3) / (10^2 + 5^2) = 0.44``."""
+    scen = Scenario(10.0, {}, {}, SolverOptions("rk4", 0.25), 0.25)
+    targets = {"end": ("position [m]", "final", 4.0, 1.0), "mean": ("position [m]", "mean", 3.0, 1.0)}
+    res = fit_system(_line_system(), scen, None, {"line.b": (0.1, 0.0, 5.0)}, {}, targets=targets)
+    np.testing.assert_allclose(res["line.b"], 0.44, rtol=1e-8)
+
+
 def test_unidentifiable_pair_is_warned():
     """Oracle: ``a`` and ``c`` enter only as their sum ``a + c``, so the Jacobian has rank 1 in them."""
 

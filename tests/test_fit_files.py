@@ -37,6 +37,11 @@ CASES = [
     ({"match": '[match."sped [m/s]"]\n'}, ["sped [m/s]", "speed [m/s]"]),
     ({"head": 'scenario = "flat.toml"\ndata = "none.csv"\n'}, ["data", "none.csv"]),
     ({"head": 'scenario = "nope.toml"\ndata = "ride.csv"\n'}, ["scenario", "nope.toml"]),
+    ({"head": 'scenario = "flat.toml"\n'}, ["[match]", "data"]),
+    ({"match": ""}, ["data", "needs at least one [match"]),
+    ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nstatistic = "median"\nvalue = 1.0\n'},
+     ["target.x.statistic", "median"]),
+    ({"extra": '[target.x]\ncolumn = "sped [m/s]"\nvalue = 1.0\n'}, ["sped [m/s]", "speed [m/s]"]),
     ({"extra": "[options]\nstarts = 0\n"}, ["options.starts", "0", ">= 1"]),
     ({"extra": '[set]\n"simulation.duration" = 1.0\n'}, ["time [s]", "2", "[0, 1] s"]),
 ]

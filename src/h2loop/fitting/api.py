@@ -42,10 +42,10 @@ def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
 
         check_fit_out(out)
     system, scenario = prepare(spec.base)
-    data = read_table(spec.data_path, ["time [s]", *spec.match])
+    data = read_table(spec.data_path, ["time [s]", *spec.match]) if spec.data_path is not None else None
     o = spec.options
-    result = fit_system(system, scenario, data, spec.free, spec.match, starts=o.starts, seed=o.seed,
-                        max_steps=o.max_steps, rtol=o.rtol, atol=o.atol)
+    result = fit_system(system, scenario, data, spec.free, spec.match, targets=spec.targets, starts=o.starts,
+                        seed=o.seed, max_steps=o.max_steps, rtol=o.rtol, atol=o.atol)
     if out is not None:
         from .output import write_fit
 
@@ -53,8 +53,9 @@ def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
     return result
 
 
-def fit_system(system, scenario, data: dict, free: dict, match: dict, *, starts: int = 1, seed: int = 0,
-               max_steps: int = 200, rtol: float = 1e-8, atol: float = 1e-10) -> FitResult:
+def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, targets: dict | None = None,
+               starts: int = 1, seed: int = 0, max_steps: int = 200, rtol: float = 1e-8,
+               atol: float = 1e-10) -> FitResult:
     """Fit ``free`` parameters of a built ``system`` so that its ``match`` columns follow ``data``.
 
     Parameters
@@ -63,16 +64,20 @@ def fit_system(system, scenario, data: dict, free: dict, match: dict, *, starts:
         A built system with a parameter binding (``h2loop.systems.build``).
     scenario : Scenario
         The run, with the system's signals and initial state (``h2loop.io.run.prepare``).
-    data : dict
-        ``"time [s]"`` and each matched column (arrays of one length, times within the run).
+    data : dict or None
+        ``"time [s]"`` and each matched column (arrays of one length, times within the run); None when only
+        scalar targets are fitted.
     free : dict
         ``key -> (start, lo, hi)`` (bounds may be ``±inf``), start strictly inside.
     match : dict
         ``column label -> weight``.
+    targets : dict, optional
+        Scalar targets on summary numbers of the run: ``name -> (column, statistic, value, weight)`` with
+        statistic ``"final"``, ``"mean"``, ``"max"`` or ``"min"`` of the logged column.
     starts, seed, max_steps, rtol, atol
         Multistart count and seed of the Latin hypercube; the optimiser's step limit and tolerances.
     """
-    problem = make_problem(system, scenario, free, match, data)
+    problem = make_problem(system, scenario, free, match, data, targets)
     sol = solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
     _check_finite(problem, sol)
     st = identifiability(problem.keys, sol.theta, sol.residuals, sol.jacobian)

@@ -17,12 +17,15 @@ def fit_figure(result, path, title: str = ""):
     import matplotlib.pyplot as plt
 
     prob = result.problem
-    sim = jax.jit(prob.simulated)  # one compilation for both
-    fitted = np.asarray(sim(jnp.asarray(result.values)))
-    started = np.asarray(sim(jnp.asarray(result.start)))
+    sim = jax.jit(lambda th: (prob.simulated(th), prob.statistics(th)))  # one compilation for both
+    (fitted, fit_stats), (started, start_stats) = (jax.tree_util.tree_map(np.asarray, sim(jnp.asarray(v)))
+                                                   for v in (result.values, result.start))
     cols = list(prob.measured)
-    fig, axes = plt.subplots(2, len(cols), figsize=(6.4 * len(cols), 5.6), squeeze=False,
+    n = len(cols) + (1 if prob.targets else 0)
+    fig, axes = plt.subplots(2, n, figsize=(6.4 * n, 5.6), squeeze=False,
                              gridspec_kw={"height_ratios": [3, 1]}, sharex="col")
+    if prob.targets:
+        _targets(axes[0, -1], axes[1, -1], prob.targets, start_stats, fit_stats)
     t = prob.times
     for j, col in enumerate(cols):
         ax, rax = axes[0, j], axes[1, j]
@@ -43,3 +46,21 @@ def fit_figure(result, path, title: str = ""):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _targets(ax, rax, targets, start, fitted):
+    """Scalar targets: each as a fraction of its value, start and fit; the relative misfit below."""
+    names = list(targets)
+    x = np.arange(len(names))
+    value = np.array([t[2] for t in targets.values()])
+    ref = np.where(value != 0, np.abs(value), 1.0)
+    ax.axhline(1.0, color="0.3", lw=1, label="target")
+    ax.plot(x, 1 + (start - value) / ref, "x", color="tab:gray", label="start")
+    ax.plot(x, 1 + (fitted - value) / ref, "o", color="tab:blue", label="fitted")
+    ax.set_ylabel("statistic / target")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    rax.bar(x, (fitted - value) / ref, color="tab:red")
+    rax.set_xticks(x, names, rotation=30, ha="right", fontsize=7)
+    rax.set_ylabel("(fitted - target) / |target|")
+    rax.grid(alpha=0.3)

@@ -13,6 +13,11 @@ Format::
     max = 1.5
     [match."speed [m/s]"]           # trajectory columns compared with the data (interpolated to its times)
     weight = 1.0                    # residual = weight * (simulated - measured)
+    [target."final distance"]       # scalar targets on summary numbers of the run (optional)
+    column = "distance [m]"
+    statistic = "final"             # final | mean | max | min of the logged column
+    value = 1000.0
+    weight = 0.01                   # residual = weight * (statistic - value)
     [options]
     starts = 1                      # > 1: a Latin hypercube of starts within the bounds, solved vmapped
     seed = 0
@@ -29,6 +34,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
+from typing import Literal
 
 import pydantic
 
@@ -41,7 +47,7 @@ __all__ = ["FitSpec", "Free", "load_fit", "free_bounds", "MAX_STARTS"]
 MAX_STARTS = 4096
 """Most starts of one multistart fit (each is one design of a vmapped solve)."""
 
-_TOP = ("scenario", "data", "description", "set", "free", "match", "options")
+_TOP = ("scenario", "data", "description", "set", "free", "match", "target", "options")
 
 
 class _Strict(pydantic.BaseModel):
@@ -62,6 +68,15 @@ class Match(_Strict):
     weight: float = pydantic.Field(1.0, gt=0, le=1e12)
 
 
+class Target(_Strict):
+    """``[target.NAME]``: a summary number of the run (a statistic of one column) and the value it should take."""
+
+    column: str
+    statistic: Literal["final", "mean", "max", "min"] = "final"
+    value: float = pydantic.Field(ge=-1e15, le=1e15)
+    weight: float = pydantic.Field(1.0, gt=0, le=1e12)
+
+
 class Options(_Strict):
     """``[options]``: multistart and the optimiser's limits."""
 
@@ -74,11 +89,12 @@ class Options(_Strict):
 
 class _Head(_Strict):
     scenario: str
-    data: str
+    data: str | None = None
     description: str = ""
     set: dict = {}
     free: dict[str, Free]
-    match: dict[str, Match]
+    match: dict[str, Match] = {}
+    target: dict[str, Target] = {}
     options: Options = Options()
 
 
@@ -86,7 +102,7 @@ _TYPE_WORDS = {"dict_type": "must be a table", "model_type": "must be a table", 
                "float_type": "is not a number", "int_type": "is not a whole number",
                "float_parsing": "is not a number", "int_parsing": "is not a whole number",
                "int_from_float": "is not a whole number"}
-_MODELS = {"free": Free, "match": Match, "options": Options}
+_MODELS = {"free": Free, "match": Match, "target": Target, "options": Options}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -96,9 +112,10 @@ class FitSpec:
     path: str
     text: str
     base: ScenarioSpec
-    data_path: Path
+    data_path: Path | None
     free: dict  # key -> (start, lo, hi), lo/hi may be +-inf
     match: dict  # column -> weight
+    targets: dict  # name -> (column, statistic, value, weight)
     options: Options
     description: str
 
@@ -116,20 +133,28 @@ def load_fit(path, overrides: dict | None = None) -> FitSpec:
     if not scen_path.is_file():
         raise ParameterError("scenario", head.scenario, f"an existing scenario file (looked for {scen_path.name} "
                              "next to the fit file)")
-    data_path = (path.parent / head.data).resolve()
-    if not data_path.is_file():
-        raise ParameterError("data", head.data, f"an existing CSV or Parquet file (looked for {data_path.name} "
-                             "next to the fit file)")
+    if head.match and head.data is None:
+        raise ScenarioError(f"{path.name}: [match] compares columns with measured data: give 'data = \"FILE\"'")
+    if head.data is not None and not head.match:
+        raise ScenarioError(f"{path.name}: 'data' needs at least one [match.\"COLUMN\"] table")
+    if not head.match and not head.target:
+        raise ScenarioError(f"{path.name}: needs at least one [match.\"COLUMN\"] (with 'data') or "
+                            "[target.\"NAME\"] table")
+    data_path = None
+    if head.data is not None:
+        data_path = (path.parent / head.data).resolve()
+        if not data_path.is_file():
+            raise ParameterError("data", head.data, f"an existing CSV or Parquet file (looked for "
+                                 f"{data_path.name} next to the fit file)")
     scen_data, scen_text = read_toml(scen_path, "scenario file")
     base = scenario_from_dict(apply_overrides(scen_data, head.set), source=scen_text, name=scen_path.name,
                               base=scen_path.parent)
     if not head.free:
         raise ScenarioError(f"{path.name}: needs at least one [free.\"KEY\"] table")
-    if not head.match:
-        raise ScenarioError(f"{path.name}: needs at least one [match.\"COLUMN\"] table")
     free = {key: free_bounds(base.params, key, f) for key, f in head.free.items()}
     match = {col: m.weight for col, m in head.match.items()}
-    return FitSpec(str(path), text, base, data_path, free, match, head.options, head.description)
+    targets = {name: (t.column, t.statistic, t.value, t.weight) for name, t in head.target.items()}
+    return FitSpec(str(path), text, base, data_path, free, match, targets, head.options, head.description)
 
 
 def _validate(path: Path, data: dict) -> _Head:
