@@ -94,7 +94,8 @@ def test_follower_gain_and_pipeline_steps():
     q = pack_values(0.68, bat, np)
     y = {"bus voltage": q["ocv"], "battery current": 0.0, "battery series resistance": q["r0"],
          "drive current": 200.0 / q["ocv"], "battery SOC": 0.68}
-    out, (p_bar, p_m, _) = ems.step(0.0, y, {}, (jnp.asarray(100.0), jnp.asarray(120.0), 0.0), p)
+    limits = ems.init(p)[3]
+    out, (p_bar, p_m, _, _) = ems.step(0.0, y, {}, (jnp.asarray(100.0), jnp.asarray(120.0), 0.0, limits), p)
     assert float(p_bar) == pytest.approx(100.0 + 0.05 * (200.0 - 100.0), rel=1e-12)
     assert float(p_m) == pytest.approx(125.0, rel=1e-12)  # raw 146.7 W, ramp-limited to +5 W
     j = float(out["stack current command"]) / p["stack"]["cell_area"]
@@ -110,7 +111,7 @@ def test_charge_protection_caps_the_stack():
     q = pack_values(z, bat, np)
     y = {"bus voltage": q["ocv"], "battery current": 0.0, "battery series resistance": q["r0"],
          "drive current": 0.0, "battery SOC": 0.85}
-    _, (_, p_m, _) = ems.step(0.0, y, {}, (jnp.asarray(0.0), jnp.asarray(800.0), 0.0), p)
+    _, (_, p_m, _, _) = ems.step(0.0, y, {}, (jnp.asarray(0.0), jnp.asarray(800.0), 0.0, ems.init(p)[3]), p)
     i_ch = min(8.0, (42.0 - q["ocv"]) / q["r0"])
     assert float(p_m) == pytest.approx((q["ocv"] + q["r0"] * i_ch) * i_ch / 0.95, rel=1e-12)
 

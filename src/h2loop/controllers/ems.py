@@ -123,14 +123,15 @@ class EnergyManager(AbstractController):
         self.sample_time, self.strategy, self.cell_voltage = float(sample_time), strategy, cell_voltage
 
     def init(self, p):
-        """``(P̄_{−1}, P_{−1}, q_{−1})`` = ``(0, P_idle or 0, 0)``."""
-        _, _, p_idle = stack_limits(self.cell_voltage, p["stack"], p)
-        return (jnp.zeros(()), p_idle if self.strategy.floor else jnp.zeros(()), jnp.zeros(()))
+        """``(P̄_{−1}, P_{−1}, q_{−1}, (j_max, P_max, P_idle))`` = ``(0, P_idle or 0, 0, ...)``; the stack limits
+        depend on parameters only and ride along in the state (computed once, not every tick)."""
+        limits = stack_limits(self.cell_voltage, p["stack"], p)
+        return (jnp.zeros(()), limits[2] if self.strategy.floor else jnp.zeros(()), jnp.zeros(()), limits)
 
-    def measure(self, y, p, p_bar_prev):
-        """Step 1 and the quantities every strategy reads."""
+    def measure(self, y, p, p_bar_prev, limits=None):
+        """Step 1 and the quantities every strategy reads (``limits`` = :func:`stack_limits`, else computed)."""
         sp = p["stack"]
-        j_max, p_max, p_idle = stack_limits(self.cell_voltage, sp, p)
+        j_max, p_max, p_idle = stack_limits(self.cell_voltage, sp, p) if limits is None else limits
         v_bus, i_b, r0 = y["bus voltage"], y["battery current"], y["battery series resistance"]
         e = v_bus + r0 * i_b
         p_md = v_bus * y["drive current"]
@@ -144,9 +145,9 @@ class EnergyManager(AbstractController):
 
     def step(self, t, y, r, state, p):
         """Steps 1-7 of the module docstring."""
-        p_bar_prev, p_prev, mode = state
+        p_bar_prev, p_prev, mode, limits = state
         sp = p["stack"]
-        m = self.measure(y, p, p_bar_prev)
+        m = self.measure(y, p, p_bar_prev, limits)
         p_raw, mode, s = self.strategy.raw(m, p, mode)
         p_lo = m["p_idle"] if self.strategy.floor else jnp.zeros(())
         p_raw = jnp.where(m["z"] <= p["soc_min"], m["p_max"], jnp.where(m["z"] >= p["soc_max"], p_lo, p_raw))
@@ -163,4 +164,4 @@ class EnergyManager(AbstractController):
         j_star = bisect(m["power"], p_m, 0.0, m["j_max"])
         out = {"stack current command": sp["cell_area"] * j_star, "stack power command": p_m,
                "demand power": m["p_bar"], "equivalence factor": s, "thermostat mode": mode}
-        return out, (m["p_bar"], p_m, mode)
+        return out, (m["p_bar"], p_m, mode, limits)

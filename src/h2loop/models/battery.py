@@ -52,25 +52,44 @@ _POSITIVE = ("series", "parallel", "capacity", "reference_capacity", "r0_factor"
              "coulombic_efficiency", "temperature")
 
 
-def _lookup(table, zs, ts, z, temp, xp):
-    """Linear in ``z`` on the breakpoints of every column, then linear in ``temp`` between columns (clamped)."""
-    n = table.shape[1]
+def _weights(temp, ts, xp):
+    """Interpolation weights of the temperature columns at ``temp`` (clamped): the interpolant of each unit
+    vector, so that ``Σ_c w_c col_c`` is the linear interpolation between columns."""
+    n = np.shape(ts)[0]
     if n == 1:
-        return xp.interp(z, zs, table[:, 0])
-    # the interpolation weight of column c at temp is the interpolant of the c-th unit vector
-    return sum(xp.interp(temp, ts, np.eye(n)[c]) * xp.interp(z, zs, table[:, c]) for c in range(n))
+        return [1.0]
+    return [xp.interp(temp, ts, np.eye(n)[c]) for c in range(n)]
+
+
+def _segment(z, zs, xp):
+    """Segment index and fraction of ``z`` on the breakpoints ``zs`` (clamped: constant extrapolation)."""
+    zs = xp.asarray(zs)
+    k = xp.clip(xp.searchsorted(zs, z, side="right") - 1, 0, np.shape(zs)[0] - 2)
+    lo, hi = zs[k], zs[k + 1]
+    return k, xp.clip((z - lo) / (hi - lo), 0.0, 1.0)
+
+
+def _lookup(table, weights, k, frac, xp):
+    """Linear in z (segment ``k``, fraction ``frac``) of the temperature-weighted column of ``table``.
+
+    Linear interpolation is linear in the tabulated values, so weighting the columns first and interpolating
+    in z once equals interpolating every column in z and then in temperature.
+    """
+    col = xp.asarray(sum(w * table[:, c] for c, w in enumerate(weights)))
+    return col[k] + frac * (col[k + 1] - col[k])
 
 
 def pack_values(z, p, xp=jnp, temp=None) -> dict:
     """``U_oc,p``, ``R0_p``, ``R1_p``, ``C1_p`` [V, Ω, Ω, F] and ``Q_p`` [A h] at SOC ``z`` (scalar)."""
     temp = p["temperature"] if temp is None else temp
-    zs, ts = p["soc_breakpoints"], p["temperature_breakpoints"]
+    w = _weights(temp, p["temperature_breakpoints"], xp)
+    k, frac = _segment(z, p["soc_breakpoints"], xp)
     ns, n_p = p["series"], p["parallel"]
     area = p["capacity"] / p["reference_capacity"]  # Q_c / Q_H
-    r0 = _lookup(p["r0_table"], zs, ts, z, temp, xp) * p["r0_factor"] / area
-    r1 = _lookup(p["r1_table"], zs, ts, z, temp, xp) * p["r1_factor"] / area
-    c1 = _lookup(p["c1_table"], zs, ts, z, temp, xp) * p["c1_factor"] * area
-    return {"ocv": ns * _lookup(p["ocv_table"], zs, ts, z, temp, xp), "r0": ns / n_p * r0, "r1": ns / n_p * r1,
+    r0 = _lookup(p["r0_table"], w, k, frac, xp) * p["r0_factor"] / area
+    r1 = _lookup(p["r1_table"], w, k, frac, xp) * p["r1_factor"] / area
+    c1 = _lookup(p["c1_table"], w, k, frac, xp) * p["c1_factor"] * area
+    return {"ocv": ns * _lookup(p["ocv_table"], w, k, frac, xp), "r0": ns / n_p * r0, "r1": ns / n_p * r1,
             "c1": n_p / ns * c1, "capacity": n_p * p["capacity"]}
 
 
