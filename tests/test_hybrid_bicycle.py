@@ -122,3 +122,27 @@ def test_finish_tick_cuts_the_summary():
     cols = {"distance [m]": np.array([0.0, 5.0, 10.0, 12.0]), "time [s]": np.arange(4.0)}
     cut = hy.finish(cols, 10.0)
     assert list(cut["time [s]"]) == [0.0, 1.0, 2.0]
+
+
+def test_sweep_metrics_equal_single_runs(tmp_path):
+    """Oracle: the System contract, a sweep's design i equals the run of design i alone (its own cells and
+    capacity: C-rates, cycles and the ramp memory P_idle depend on them)."""
+    from h2loop.io import load_scenario, run_spec
+    from h2loop.sweep import load_sweep, run_sweep
+    from h2loop.sweep.dataset import load_results
+
+    scen = tmp_path / "s.toml"
+    scen.write_text('params = "hybrid_bicycle"\n[simulation]\nduration = 3.0\nsolver = "rk4"\nstep = 0.001\n')
+    sweep = tmp_path / "w.toml"
+    sweep.write_text('scenario = "s.toml"\nchunk_size = 2\n[vary."plant.stack.cells"]\nvalues = [20.0, 40.0]\n'
+                     '[vary."plant.battery.capacity"]\nvalues = [4.0, 16.0]\n')
+    run_sweep(load_sweep(sweep), tmp_path / "out", progress=False)
+    df = load_results(tmp_path / "out").frame
+    assert len(df) == 4 and (df["status"] == "ok").all()
+    for _, row in df.iterrows():
+        k, q = row["plant.stack.cells"], row["plant.battery.capacity"]
+        _, _, summary = run_spec(load_scenario(scen, {"plant.stack.cells": k, "plant.battery.capacity": q}))
+        for name in ("peak discharge C-rate [1/h]", "equivalent full cycles [-]", "max stack ramp [W/s]",
+                     "hydrogen [g/km]", "energy balance residual [-]", "min bus voltage [V]"):
+            assert row[f"metric:{name}"] == pytest.approx(float(summary["metrics"][name]), rel=1e-12,
+                                                          abs=1e-15), (k, q, name)

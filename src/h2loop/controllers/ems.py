@@ -106,7 +106,8 @@ class EnergyManager(AbstractController):
         Variable("stack current command", "A", "I*_st = A j*"), Variable("stack power command", "W", "P_m"),
         Variable("demand power", "W", "filtered bus demand P̄_m"),
         Variable("equivalence factor", "-", "ECMS s_m (0 for the other strategies)"),
-        Variable("thermostat mode", "-", "thermostat q_m (0 for the other strategies)")))
+        Variable("thermostat mode", "-", "thermostat q_m (0 for the other strategies)"),
+        Variable("ramp start power", "W", "the ramp memory at t = 0, P_{-1}: P_idle, 0 for the thermostat")))
 
     parameters = EMS_PARAMETERS
 
@@ -126,7 +127,11 @@ class EnergyManager(AbstractController):
         """``(P̄_{−1}, P_{−1}, q_{−1}, (j_max, P_max, P_idle))`` = ``(0, P_idle or 0, 0, ...)``; the stack limits
         depend on parameters only and ride along in the state (computed once, not every tick)."""
         limits = stack_limits(self.cell_voltage, p["stack"], p)
-        return (jnp.zeros(()), limits[2] if self.strategy.floor else jnp.zeros(()), jnp.zeros(()), limits)
+        return (jnp.zeros(()), self.ramp_start(limits), jnp.zeros(()), limits)
+
+    def ramp_start(self, limits):
+        """``P_{−1}``: ``P_idle`` (the stack idling at t = 0), 0 for a strategy without an idle floor."""
+        return limits[2] if self.strategy.floor else jnp.zeros(())
 
     def measure(self, y, p, p_bar_prev, limits=None):
         """Step 1 and the quantities every strategy reads (``limits`` = :func:`stack_limits`, else computed)."""
@@ -163,5 +168,6 @@ class EnergyManager(AbstractController):
         p_m = jnp.minimum(p_m, (m["p_md"] + (m["e"] + m["r0"] * i_ch) * i_ch) / p["fc_efficiency"])
         j_star = bisect(m["power"], p_m, 0.0, m["j_max"])
         out = {"stack current command": sp["cell_area"] * j_star, "stack power command": p_m,
-               "demand power": m["p_bar"], "equivalence factor": s, "thermostat mode": mode}
+               "demand power": m["p_bar"], "equivalence factor": s, "thermostat mode": mode,
+               "ramp start power": self.ramp_start(limits)}
         return out, (m["p_bar"], p_m, mode, limits)

@@ -15,6 +15,7 @@ first with ``x_n ≥ L`` (the trajectory itself runs to ``simulation.duration``,
 
 from __future__ import annotations
 
+import jax
 import numpy as np
 
 from ..controllers.ems import EMS_PARAMETERS, EnergyManager
@@ -82,19 +83,38 @@ def build(params) -> System:
     pas = make(PasBus, params, "controller", sample_time=ts, mode=params["controller.pas.mode"])
     length = route.length
 
-    def post(traj):
-        return with_outputs(traj, plant)
-
     options = {"ts": ts, "te": ems.sample_time, "ramp_limit": float(params["controller.ems.ramp_up"]),
                "v_ref": float(params["controller.speed_reference"])}
 
-    def summary(traj):
-        p_idle = 0.0 if params["controller.ems.kind"] == "thermostat" else float(ems.init(ems.params)[1])
-        return summarize(traj, plant, length, p_initial=p_idle, **options)
+    def summary(traj, plant_params=None):
+        return summarize(traj, plant.params if plant_params is None else plant_params, length, **options)
+
+    def summary_batch(traj):
+        """Design by design with each design's plant parameters; NaN rows for failed designs."""
+        pp, ok = traj.meta["plant params"], np.asarray(traj.status) == 0
+        rows = {i: summary(traj.design(i), _design(pp, i)) for i in np.nonzero(ok)[0]}
+        keys = next(iter(rows.values())).keys() if rows else ()
+        return {k: np.asarray([rows[i][k] if i in rows else np.nan for i in range(ok.size)], dtype=float)
+                for k in keys}
 
     signals = {"speed reference": Constant(float("nan"))}  # NaN: the controller.speed_reference key holds
-    return System(plant, (rs, ems, pas), signals, overview=OVERVIEW, summarize=summary, postprocess=post,
-                  binding=binding())
+    return System(plant, (rs, ems, pas), signals, overview=OVERVIEW, summarize=summary,
+                  postprocess=lambda traj: with_outputs(traj, plant),
+                  postprocess_batch=lambda traj, pp: _outputs_batch(traj, plant, pp),
+                  summarize_batch=summary_batch, binding=binding())
+
+
+def _outputs_batch(traj: Trajectory, plant, pp) -> Trajectory:
+    """:func:`with_outputs` design by design (the battery's tables are per-design leaves), the batch carrying
+    its designs' plant parameters (``meta["plant params"]``) for the batch summary."""
+    parts = [with_outputs(traj.design(i), plant, _design(pp, i)).columns for i in range(int(np.shape(traj.status)[0]))]
+    cols = {k: np.stack([c[k] for c in parts]) for k in parts[0]}
+    return Trajectory(cols, traj.status, dict(traj.meta, **{"plant params": pp}))
+
+
+def _design(pp, i: int):
+    """Design ``i``'s plant parameters from the batched ones (every leaf has the leading design axis)."""
+    return jax.tree_util.tree_map(lambda a: np.asarray(a)[i], pp)
 
 
 def with_outputs(traj: Trajectory, plant, params=None) -> Trajectory:
@@ -113,7 +133,7 @@ def finish(cols, length: float) -> dict:
     return cols if not done.size else {k: np.asarray(v)[: done[0] + 1] for k, v in cols.items()}
 
 
-def summarize(traj, plant, length: float, **options) -> dict:
+def summarize(traj, plant_params, length: float, **options) -> dict:
     """:func:`~h2loop.systems.hybrid_metrics.metrics` of one run as plain numbers (``options`` as there)."""
     return {k: (float(v) if not isinstance(v, bool | str) else v)
-            for k, v in metrics(finish(traj.columns, length), plant.params, length, **options).items()}
+            for k, v in metrics(finish(traj.columns, length), plant_params, length, **options).items()}

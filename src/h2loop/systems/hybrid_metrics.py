@@ -67,13 +67,15 @@ def _rating(cols, ts):
     return out
 
 
-def metrics(cols, plant_params, length, *, ts=0.01, te=0.1, p_initial=0.0, ramp_limit=50.0, v_ref=10.19,
-            stack_constants=None) -> dict:
+def metrics(cols, plant_params, length, *, ts=0.01, te=0.1, p_initial=None, ramp_limit=50.0, v_ref=10.19) -> dict:
     """The metrics of the module docstring from one run's columns (cut at the finish tick).
 
-    ``plant_params`` is the composite's params (battery layout, converter efficiency, stack ``lhv_voltage`` and
-    ``faraday``); ``p_initial`` the ramp memory ``P_{−1}`` [W]; ``ramp_limit`` [W/s]; ``v_ref`` [m/s].
+    ``plant_params`` is the run's composite params (battery layout, converter efficiency, stack ``lhv_voltage``
+    and ``faraday``); ``p_initial`` the ramp memory ``P_{−1}`` [W] (default: the energy manager's logged
+    ``ramp start power [W]``); ``ramp_limit`` [W/s]; ``v_ref`` [m/s].
     """
+    if p_initial is None:
+        p_initial = float(np.asarray(cols["ramp start power [W]"])[0])
     bat, sp = plant_params["battery"], plant_params["stack"]
     eta_fc = float(plant_params["fcc"]["efficiency"])
     q_p = float(bat["parallel"] * bat["capacity"])
