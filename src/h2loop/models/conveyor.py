@@ -32,6 +32,7 @@ DC gain and dominant pole exactly:
     i = (u - k ω) / R                                      armature current [A], u = clip(u_cmd, 0, 12) [V]
     (J + m r²) dω/dt = k i - b ω - μ m g r tanh(ω/ω_ε)     shaft speed ω [rad/s], load mass m [kg]
     dE/dt = u i                                            electrical energy drawn [J]
+    dE⁺/dt = u i⁺,  i⁺ = max(i, 0)                          the same without crediting regeneration [J]
 
 with ``k / (R b + k²) = 200 rpm / 12 V`` and ``J R / (R b + k²) = -Ts / ln(0.94244) = 8.43 s``. Assumptions
 (stated in ``params/maghfiroh2020.toml``): 5.5 A is the stall current at 12 V (``R = 12/5.5 Ω``); the
@@ -39,7 +40,8 @@ no-load current at 200 rpm is 3.14 A (the mean power that makes Table 1's PID en
 a
 60 s test), which fixes ``k``; the staged loads (2, 2.75, 3 kg total on the belt) add belt friction
 ``μ m g r`` (μ = 0.1, drum radius r = 0.025 m) and inertia ``m r²``. Electrical power ``u i`` is negative when
-the motor regenerates (u below the back-EMF).
+the motor regenerates (u below the back-EMF): ``energy`` credits it, ``energy without regeneration`` does not
+(a driver that cannot return current to its supply).
 """
 
 from __future__ import annotations
@@ -118,7 +120,8 @@ class ConveyorPlant(AbstractPlant):
     """
 
     params: dict
-    states: tuple = eqx.field(static=True, default=variables(("shaft speed", "rad/s"), ("energy", "J")))
+    states: tuple = eqx.field(static=True, default=variables(("shaft speed", "rad/s"), ("energy", "J"),
+                                                                 ("energy without regeneration", "J")))
     inputs: tuple = eqx.field(static=True, default=variables(("voltage", "V"), ("load mass", "kg")))
     outputs: tuple = eqx.field(static=True, default=variables(
         ("speed", "rpm"), ("current", "A"), ("electrical power", "W"), ("applied voltage", "V")))
@@ -151,7 +154,7 @@ class ConveyorPlant(AbstractPlant):
         m = jnp.maximum(u[1], 0.0)
         load = p["mu"] * m * G_STD * p["r"] * jnp.tanh(x[0] / p["w_eps"])
         dw = (p["k"] * i - p["b"] * x[0] - load) / (p["J"] + m * p["r"] ** 2)
-        return jnp.stack([dw, v * i])
+        return jnp.stack([dw, v * i, v * jnp.maximum(i, 0.0)])
 
     def g(self, t, x, u, p):
         i, v = self.current(x, u, p)

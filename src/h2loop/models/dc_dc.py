@@ -1,4 +1,5 @@
-"""A one-quadrant DC/DC converter between the stack and the motor, as a component.
+"""The stack's one-quadrant buck-boost DC/DC converter feeding the motor (a boost stage for d > 1), as a
+component.
 
 Hung & Lim (2020), eq. 19 with a constant efficiency: voltage ratio ``d`` (the controller's command),
 ``U_a = d V_s`` and the power balance ``V_s I_st η = U_a i_a⁺``, so::

@@ -146,7 +146,7 @@ def fig_slope(traj, labels, path, title="Fig. 10: slope grade 0 -> 1.7 % -> 2.6 
     plt = _plt()
     panels = [("grade [-]", "grade [%]", 100.0), ("speed [m/s]", "velocity [m/s]", 1.0),
               ("distance [m]", "distance [m]", 1.0), ("stack power [W]", "stack power [W]", 1.0),
-              ("air flow [lpm]", "air consumption [lpm]", 1.0),
+              ("air flow [lpm]", "air consumption at λ = 1 [lpm]", 1.0),
               ("hydrogen flow [lpm]", "fuel consumption [lpm]", 1.0)]
     fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True, layout="constrained")
     t = traj["time [s]"][0]

@@ -6,7 +6,8 @@ derives Table 4 (fuzzy-PID against PID), checks the paper's claims, finds the LQ
 gain, and adds the ISE-versus-energy Pareto front over PID gains, LQR weights and fuzzy scalings.
 
 Every test lasts 60 s (assumed; the paper does not print it). The reference starts at t = 0; loads are added
-at 25, 35 and 45 s; the speed variation switches at 20 and 40 s. Energy is the plant's ∫u·i dt [J]; ISE is
+at 25, 35 and 45 s; the speed variation switches at 20 and 40 s. Energy is the plant's ∫u·i dt [J] (reported
+beside it: ∫u·i⁺ dt, the energy without crediting regeneration); ISE is
 ∫e² dt [rpm² s] and, for comparison with the paper's magnitudes, also Σ e_k² over the 0.5 s samples.
 """
 
@@ -55,7 +56,9 @@ def metrics(traj, test: str) -> dict:
     """Energy, ISE (integral and per-sample sum), IAE, ITAE and step_info / loading overshoot."""
     t, y, r = traj.t, traj["speed [rpm]"], traj[REFERENCE]
     e = r - y
+    e_plus = traj["energy without regeneration [J]"]
     out = {"Energy": float(traj["energy [J]"][-1] - traj["energy [J]"][0]), "ISE": ise(t, e),
+           "Energy without regeneration": float(e_plus[-1] - e_plus[0]),
            "ISE per sample": float(np.sum(e[:-1] ** 2)), "IAE": iae(t, e), "ITAE": itae(t, e)}
     changes = np.nonzero(np.diff(r) != 0)[0]
     first = t < (t[changes[0] + 1] - 1e-9 if changes.size else np.inf)
@@ -89,7 +92,8 @@ def _rows(res, pub, lqr_info):
                 add(f"{k}_settling", m["SettlingTime"], "2 % band of the first set point")
             if f"{k}_overshoot" in pub:
                 add(f"{k}_overshoot", m["LoadOvershoot"], "max |e|/r after the first load")
-            add(f"{k}_energy", m["Energy"], "60 s test assumed")
+            add(f"{k}_energy", m["Energy"], "60 s test assumed; without crediting regeneration (i⁺ only) "
+                f"{fmt_number(m['Energy without regeneration'])} J")
             add(f"{k}_energy_pct", 100 * m["Energy"] / base["Energy"])
             add(f"{k}_ise", m["ISE per sample"], f"sum over 0.5 s samples; integral {fmt_number(m['ISE'])} rpm² s")
             add(f"{k}_ise_pct", 100 * m["ISE"] / base["ISE"])

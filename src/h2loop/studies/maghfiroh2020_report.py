@@ -54,16 +54,25 @@ def claims(res) -> list[tuple[str, bool, str]]:
 
 def _table(res):
     lines = ["| test | controller | RiseTime [s] | SettlingTime [s] | Overshoot [%] | load overshoot [%] | "
-             "Energy [J] | % energy | ISE [rpm² s] | % ISE | IAE [rpm s] | ITAE [rpm s²] |",
-             "|" + "---|" * 12]
+             "Energy [J] | without regeneration [J] | % energy | ISE [rpm² s] | % ISE | IAE [rpm s] | "
+             "ITAE [rpm s²] |", "|" + "---|" * 13]
     for t in res:
         b = res[t]["pid"]
         for k, m in res[t].items():
             pe, pi = 100 * m["Energy"] / b["Energy"], 100 * m["ISE"] / b["ISE"]
-            cells = [m["RiseTime"], m["SettlingTime"], m["Overshoot"], m["LoadOvershoot"], m["Energy"], pe,
+            cells = [m["RiseTime"], m["SettlingTime"], m["Overshoot"], m["LoadOvershoot"], m["Energy"],
+                     m["Energy without regeneration"], pe,
                      m["ISE"], pi, m["IAE"], m["ITAE"]]
             lines.append(f"| {TITLES[t]} | {NAMES[k]} | " + " | ".join(fmt_number(c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _regeneration(res) -> str:
+    """How much the energy figure owes to crediting regeneration (∫u i dt against ∫u i⁺ dt)."""
+    gap = {(t, k): 100 * (m["Energy without regeneration"] / m["Energy"] - 1) for t in res for k, m in res[t].items()}
+    (t, k), g = max(gap.items(), key=lambda kv: kv[1])
+    return (f"Energy without crediting regeneration (∫u i⁺ dt, the driver returns no current to its supply): at most "
+            f"{fmt_number(g)} % above ∫u i dt ({TITLES[t]}, {NAMES[k]}).\n")
 
 
 def report_text(res, rows, lqr_info, sweep_info, comparison_md, front) -> str:
@@ -124,6 +133,7 @@ Settling "–": the speed does not stay within the 2 % band of the first set poi
 changes); load overshoot "–": no load in that test.
 
 {_table(res)}
+{_regeneration(res)}
 ## Published against reproduced
 
 ISE in the paper has the magnitude of a sum of squared errors over logged samples; the `ise` rows compare
