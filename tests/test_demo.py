@@ -1,4 +1,4 @@
-"""The main job (`make demo` = `h2loop demo`): all three studies reproduced into one HTML page.
+"""The main job (`make demo` = `h2loop demo`): every study (seed papers and hybrid) into one HTML page.
 
 Run here in its reduced form (`--quick`); the full job runs under `make demo` / `make reproduce`.
 Oracle: the files each study must write (issue contract) and the page's content rendered by headless chromium.

@@ -1,4 +1,4 @@
-"""The ``h2loop`` command: run, params, reproduce, demo.
+"""The ``h2loop`` command: run, params, reproduce, study, sweep, demo.
 
 User mistakes (bad files, keys, values) print one line ``h2loop: error: ...`` and exit with status 2, with no
 traceback and nothing written to ``--out``.
@@ -40,10 +40,18 @@ def _parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("reproduce", help="reproduce a seed study", description="Reproduce a study's tables "
                         "and figures next to the published numbers (comparison.csv, report.md, figures).")
-    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012 or all")
+    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, hybrid_bicycle or all")
     rp.add_argument("--out", required=True, help="output folder")
     rp.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     rp.set_defaults(func=_cmd_reproduce)
+
+    st = sub.add_parser("study", help="run one study (same as reproduce)", description="Run one study into "
+                        "--out: its report.md, comparison.csv, summary.json and figures; hybrid_bicycle runs "
+                        "its design sweeps through h2loop sweep (the sweep files land in OUT/hybrid_bicycle/sweeps).")
+    st.add_argument("study", help="hybrid_bicycle, hung2020, maghfiroh2020 or garcia2012")
+    st.add_argument("--out", required=True, help="output folder")
+    st.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
+    st.set_defaults(func=_cmd_reproduce)
 
     sw = sub.add_parser("sweep", help="run a design sweep (or: sweep summary DIR, sweep plot DIR)",
                         description="Run every design of a sweep file as chunked, vmapped simulations; results "

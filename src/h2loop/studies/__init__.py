@@ -15,6 +15,7 @@ STUDIES = {
     "hung2020": "h2loop.studies.hung2020",
     "maghfiroh2020": "h2loop.studies.maghfiroh2020",
     "garcia2012": "h2loop.studies.garcia2012",
+    "hybrid_bicycle": "h2loop.studies.hybrid_bicycle",
 }
 
 

@@ -155,7 +155,7 @@ def write_index(out, results: dict, wall: float | None = None) -> Path:
             '<span style="background:#d7f2dc">&lt; 5 %</span><span style="background:#fbf0c4">&lt; 20 %</span>'
             '<span style="background:#f7d0cc">≥ 20 %</span><span style="background:#eee">no number</span></p>')
     body = "\n".join(_study_section(out, n, r) for n, r in results.items())
-    page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>h2loop: the three studies</title>'
-            f"<style>{_CSS}</style></head><body><h1>h2loop: the seed studies reproduced</h1>{head}"
+    page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>h2loop: the studies</title>'
+            f"<style>{_CSS}</style></head><body><h1>h2loop: the seed studies reproduced and the hybrid study</h1>{head}"
             f"<nav>{nav}</nav>{body}</body></html>\n")
     return write_text(out / "index.html", page)

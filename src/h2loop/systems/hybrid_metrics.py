@@ -3,7 +3,8 @@
 Over the ticks ``n = 0..n_f`` (``n_f`` the finish tick, else the last):
 
 - hydrogen ``m_H2 = 2.01588 g/mol n_H2`` and g/km; SOC-corrected (Zheng, Oh, Park & Cha 2012, IJHE 37, 1790)
-  ``n_corr = n_H2 + E_bch/(2F V_LHV η̄_st η_fc)``, ``η̄_st = E_fc/(2F V_LHV n_H2)``;
+  ``n_corr = n_H2 + E_bch/(2F V_LHV η̄_st η_fc)``, ``η̄_st = E_fc/(2F V_LHV n_H2)`` (NaN, undefined, when the
+  stack delivered less than 1 J: no mean efficiency to price the battery's energy with);
 - charge sustaining ``ΔSOC = z_f − z_0`` (sustained if ``|ΔSOC| ≤ 0.01``);
 - stack ramp statistics on EMS ticks ``r_m = (P_m − P_{m−1})/T_e``: max, RMS, 95th percentile of ``|r|``, share at
   the limit (``|r| ≥ R (1 − 1e-9)``); thermostat switchings;
@@ -86,8 +87,9 @@ def metrics(cols, plant_params, length, *, ts=0.01, te=0.1, p_initial=None, ramp
     m_h2 = H2_MOLAR_MASS * n_h2
     out["hydrogen [g]"], out["hydrogen [g/km]"] = m_h2, 1000.0 * m_h2 / max(x_f, 1e-9)
     two_f_v = 2.0 * float(sp["faraday"]) * float(sp["lhv_voltage"])
-    eta_st = e_fc / (two_f_v * n_h2) if n_h2 > 0 else 0.0
-    n_corr = n_h2 + (e_bch / (two_f_v * eta_st * eta_fc) if eta_st > 0 else 0.0)
+    ran = e_fc >= 1.0 and n_h2 > 0  # a stack that never ran (thermostat off all ride) has no η̄_st
+    eta_st = e_fc / (two_f_v * n_h2) if ran else 0.0
+    n_corr = n_h2 + e_bch / (two_f_v * eta_st * eta_fc) if ran else float("nan")
     out["stack mean efficiency [-]"] = eta_st
     out["SOC-corrected hydrogen [g/km]"] = 1000.0 * H2_MOLAR_MASS * n_corr / max(x_f, 1e-9)
     z = np.asarray(cols["battery SOC [-]"])
