@@ -71,7 +71,8 @@ def _comparison_html(rows) -> str:
         rel = r.rel_error
         cells = (html.escape(r.quantity), html.escape(r.unit), fmt_number(r.published, 6), fmt_number(r.reproduced),
                  fmt_percent(rel), html.escape(r.source), html.escape(r.note))
-        out.append(f'<tr class="{deviation_class(rel)}"><td>{cells[0]}</td><td>{cells[1]}</td>'
+        cls = "na" if r.cause == "definition" else deviation_class(rel)  # a baseline's 100 % of itself
+        out.append(f'<tr class="{cls}"><td>{cells[0]}</td><td>{cells[1]}</td>'
                    f'<td class="num">{cells[2]}</td><td class="num">{cells[3]}</td><td class="num dev">{cells[4]}'
                    f"</td><td>{cells[5]}</td><td>{cells[6]}</td></tr>")
     out.append("</tbody></table>")
