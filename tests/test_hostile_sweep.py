@@ -67,7 +67,7 @@ def test_an_edited_scenario_or_range_is_refused(tmp_path, capsys):
     scen.write_text(scen.read_text().replace("gain = 2.0", "gain = 2.5"))
     _one_line(capsys, main(["sweep", str(p), "--out", str(out), "--no-progress"]),
               "its scenario or the overrides changed")
-    _one_line(capsys, main(["sweep", str(p), "--out", str(out), "--no-progress", "--set", "seed=3"]),
+    _one_line(capsys, main(["sweep", str(p), "--out", str(out), "--no-progress", "--set", "keep.every=2"]),
               "belongs to another sweep")
     narrower = _sweep(tmp_path, KP.replace(", 2.0", ""), "narrower.toml", scenario=scen)
     _one_line(capsys, main(["sweep", str(narrower), "--out", str(out), "--no-progress"]),
@@ -171,7 +171,7 @@ def test_cli_options_are_checked_before_anything_runs(tmp_path, capsys):
         _one_line(capsys, main(["sweep", "summary", str(out), "--best", "ISE", "-n", n]), f"-n = {n}")
     _one_line(capsys, main(["sweep", "plot", str(out), "--metric", "ISE", "--x", "controller.kpp", "--y",
                             "controller.kp"]), "did you mean 'controller.kp'")
-    _one_line(capsys, main(["sweep", "summary", str(tmp_path / "nothing"), "--best", "ISE"]), "no results in")
+    _one_line(capsys, main(["sweep", "summary", str(tmp_path / "nothing"), "--best", "ISE"]), "does not exist")
 
 
 def test_a_failing_first_chunk_leaves_no_folder(tmp_path, capsys, monkeypatch):

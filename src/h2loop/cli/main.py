@@ -202,11 +202,10 @@ def _cmd_sweep_summary(args):
 
     if args.n < 1:
         raise ParameterError("-n", args.n, "a whole number >= 1 (how many designs to list)")
-    res = _load(args.dir)
-    df = res.frame
-    counts = df["status"].value_counts().to_dict() if not df.empty else {}
-    console.print(f"{len(df)} designs recorded: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    df = _load(args.dir).frame
     best = best_designs(df, args.best, n=args.n, maximize=args.max, where=args.dir)
+    counts = df["status"].value_counts().to_dict()
+    console.print(f"{len(df)} designs recorded: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
     with pd.option_context("display.width", 200, "display.max_columns", 50):
         console.print(best.to_string(index=False), markup=False)
     return 0
@@ -241,8 +240,20 @@ def _cmd_sweep_plot(args):
 
 def _load(folder):
     """The sweep's results, with a warning line for the part files that were skipped."""
-    from ..sweep.dataset import load_results
+    from pathlib import Path
 
+    from ..core.errors import H2loopError
+    from ..sweep.dataset import load_results
+    from ..sweep.folder import RECORD
+
+    if not folder:
+        raise H2loopError("the sweep folder is '' (an empty name): give the --out folder of an `h2loop sweep` run")
+    if not Path(folder).is_dir():
+        why = "is not a folder" if Path(folder).exists() else "does not exist"
+        raise H2loopError(f"{folder!r} {why}: give the --out folder of an `h2loop sweep` run")
+    if not (Path(folder) / RECORD).is_file() and not (Path(folder) / "results").is_dir():
+        raise H2loopError(f"{folder!r} is not a sweep folder (no {RECORD}): give the --out folder of an "
+                          "`h2loop sweep` run")
     res = load_results(folder)
     if res.skipped:
         print(f"h2loop: warning: {res.skipped_note()}", file=sys.stderr)

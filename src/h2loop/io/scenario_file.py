@@ -96,7 +96,8 @@ class SignalSection(_Strict):
 
 
 SIGNAL_LIMIT = 1e12
-"""Largest magnitude of a number in a signal table (SI units): beyond it a run or its figure overflows."""
+"""Largest magnitude of a number in a signal table or of an initial state (SI units): beyond it a run or its
+figure overflows."""
 
 _NEEDS = {"constant": ("value",), "step": ("time", "before", "after"), "steps": ("times", "values"),
           "ramp": ("start", "slope"), "piecewise_linear": ("times", "values")}
@@ -285,8 +286,10 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
     initial = data.get("initial") or {}
     for k, v in initial.items():
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            raise ParameterError(f"initial.{k}", v, "a finite number")
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ScenarioError(f"initial.{k} = {v!r} is not a number")
+        if not (math.isfinite(v) and abs(v) <= SIGNAL_LIMIT):
+            raise ParameterError(f"initial.{k}", v, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
     groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
                    for g in s.groups)
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)

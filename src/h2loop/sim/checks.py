@@ -37,8 +37,18 @@ def check_params(given, default, what: str):
     g_names = [_name(p) for p, _ in g_leaves]
     d_names = [_name(p) for p, _ in d_leaves]
     known = set(d_names)
+    if isinstance(default, dict) and not isinstance(given, dict):
+        raise H2loopError(f"{what} = {_short(given)} is not a dict: valid is a dict with the keys of the "
+                          "default: " + ", ".join(d_names))
     for n in g_names:
         if n not in known:
+            inside = next((k for k in d_names if n.startswith((f"{k}[", f"{k}."))), None)
+            if inside is not None:  # a list or table where the default holds one number
+                d = d_leaves[d_names.index(inside)][1]
+                want = "one number" if np.ndim(d) == 0 else f"an array of shape {np.shape(d)} (numpy.asarray)"
+                raise H2loopError(f"{what}[{inside!r}] = {_short(_leaf(given, inside, g_leaves, g_names))} is "
+                                  f"not a number: valid is {want}, as in the default (several designs: batch "
+                                  "with stack())")
             raise UnknownNameError(f"key in {what}", n, d_names)
     have = set(g_names)
     for n in d_names:
@@ -48,17 +58,27 @@ def check_params(given, default, what: str):
     if g_def != d_def:
         raise H2loopError(f"{what} has the keys of the default but another structure: {g_def} (expected "
                           f"{d_def})")
-    for n, (_, leaf) in zip(g_names, g_leaves, strict=True):
-        if isinstance(leaf, jax.Array):
-            continue
+    for n, (_, leaf), (_, d_leaf) in zip(g_names, g_leaves, d_leaves, strict=True):
+        kinds = "biuf" if np.asarray(d_leaf).dtype.kind == "b" else "iuf"  # True is a number only for a flag
         try:
-            a = np.asarray(leaf)
-            ok = a.dtype.kind in "biuf"
+            ok = (leaf.dtype if isinstance(leaf, jax.Array) else np.asarray(leaf).dtype).kind in kinds
         except (TypeError, ValueError):
             ok = False
         if not ok:
             raise H2loopError(f"{what}[{n!r}] = {leaf!r} is not a number (valid: a number or an array of "
                               "numbers)")
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _leaf(given, key, g_leaves, g_names):
+    """The value under ``key`` of ``given`` (a dict), else the first leaf below it."""
+    if isinstance(given, dict) and key in given:
+        return given[key]
+    return next(leaf for n, (_, leaf) in zip(g_names, g_leaves, strict=True) if n.startswith(key))
 
 
 def check_signals(plan, scenario):

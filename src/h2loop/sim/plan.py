@@ -11,7 +11,13 @@ import math
 from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario, ratio
 
-__all__ = ["Plan", "make_plan"]
+__all__ = ["Plan", "make_plan", "MAX_TICKS", "MAX_VALUES"]
+
+MAX_TICKS = 10**9
+"""Most base ticks in one run (``duration / tick``): beyond, a run takes hours and a tick counter nears 2**31."""
+MAX_VALUES = 10**8
+"""Most logged values in one run (rows ``duration / log_interval + 1`` times columns): the trajectory is held in
+memory, 8 bytes a value (10**8 values are 800 MB)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -103,8 +109,24 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
     if len(set(cols)) != len(cols):
         dup = sorted({c for c in cols if cols.count(c) > 1})
         raise H2loopError(f"{type(plant).__name__}: duplicate signal labels {dup}")
+    _check_size(n_ticks, log_every, tick, scenario, len(cols))
     groups = tuple((tuple(names), (o.method, max(1, math.ceil(tick / o.step * (1 - 1e-12))), o.rtol, o.atol,
                                    o.max_steps)) for names, o in opts.groups)
     return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, opts.method, steps_per_tick,
                 opts.rtol, opts.atol, opts.max_steps, tuple(cols), tuple(extra_keys),
                 tuple(initial), groups)
+
+
+def _check_size(n_ticks, log_every, tick, scenario, n_columns):
+    """Refuse, before anything is allocated, a run whose ticks or logged values exceed the limits."""
+    if n_ticks > MAX_TICKS:
+        raise ParameterError("simulation.duration", scenario.duration,
+                             f"at most {MAX_TICKS:.0e} base ticks of {tick:g} s (this run has {n_ticks:.3e}): "
+                             "shorten the duration or lengthen the sample times")
+    rows = n_ticks // log_every + 1
+    if rows * n_columns > MAX_VALUES:
+        given = scenario.log_interval if scenario.log_interval is not None else f"unset (every tick, {tick:g} s)"
+        raise ParameterError("simulation.log_interval", given,
+                             f"a logged trajectory of at most {MAX_VALUES:.0e} values (this run logs {rows:.3e} "
+                             f"rows of {n_columns} columns, every {log_every * tick:g} s of {scenario.duration:g} "
+                             "s): lengthen log_interval or shorten the duration")

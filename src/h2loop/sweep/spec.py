@@ -120,7 +120,7 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
     """Read and completely validate a sweep file, the scenario it names, and every varied key's range."""
     path = Path(path)
     data, text = read_toml(path, "sweep file")
-    data = apply_overrides(data, overrides or {})
+    data = _apply_sweep_overrides(data, overrides or {})
     for key in data:
         if key not in _TOP:
             raise UnknownNameError("top-level key of a sweep file", key, _TOP)
@@ -138,6 +138,8 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
             raise ScenarioError(f"{path.name}: needs '{loc}'") from None
         if err["type"] in _TYPE_WORDS:
             raise ScenarioError(f"{loc} = {err.get('input')!r} {_TYPE_WORDS[err['type']]}") from None
+        if err["type"] == "literal_error":
+            raise ParameterError(loc, err.get("input"), f"one of {err['ctx']['expected']}") from None
         valid = " and ".join(f"{sym} {err['ctx'][op]}" for op, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"),
                                                                       ("le", "<=")) if op in err.get("ctx", {}))
         raise ParameterError(loc, err.get("input"), valid or err["msg"]) from None
@@ -152,6 +154,9 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
         raise ScenarioError(f"{path.name}: needs at least one [vary.\"KEY\"] table")
     if head.method != "grid" and head.samples is None:
         raise ScenarioError(f"{path.name}: method {head.method!r} needs 'samples'")
+    if head.method == "grid" and {"samples", "seed"} & head.model_fields_set:
+        raise ScenarioError(f"{path.name}: 'samples' and 'seed' are for method \"lhs\" or \"random\"; a grid's "
+                            "designs are the product of its [vary] axes")
     for key, rng in head.vary.items():
         _check_range(base, key, rng, head.method)
     _check_count(head)
@@ -159,9 +164,45 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
                      dict(head.vary), head.keep, head.description)
 
 
+def _apply_sweep_overrides(data: dict, overrides: dict) -> dict:
+    """``--set`` of a sweep file: ``vary.KEY.FIELD`` and ``set.KEY`` address the tables whose names are dotted
+    parameter keys (``vary."controller.kp".num``); other keys are set as in a scenario file."""
+    import copy
+
+    plain = {}
+    data = copy.deepcopy(data)
+    for key, value in overrides.items():
+        head, _, rest = key.partition(".")
+        if head == "set" and rest:
+            table = data.setdefault("set", {})
+            if not isinstance(table, dict):
+                raise ScenarioError(f"--set {key}: 'set' is a value, not a table")
+            table[rest.replace('"', "")] = value
+        elif head == "vary" and rest:
+            param, _, field = rest.rpartition(".")
+            table = data.setdefault("vary", {})
+            if not isinstance(table, dict):
+                raise ScenarioError(f"--set {key}: 'vary' is a value, not a table")
+            if field not in VaryRange.model_fields and param.replace('"', "") not in table:  # vary.KEY=VALUE
+                table[rest.replace('"', "")] = value
+                continue
+            entry = table.setdefault(param.replace('"', ""), {})
+            if not isinstance(entry, dict):
+                raise ScenarioError(f"--set {key}: vary.{param} is a value, not a table")
+            entry[field] = value
+        else:
+            plain[key] = value
+    return apply_overrides(data, plain)
+
+
 def _check_range(base: ScenarioSpec, key: str, rng: VaryRange, method: str):
     p = base.params.parameter(key)  # unknown key -> close-match suggestion
     name = f"vary.{key}"
+    wrong = ({"low", "high"} if method == "grid" else {"values", "start", "stop", "num"}) & rng.model_fields_set
+    if wrong:
+        takes = "values, or start, stop, num" if method == "grid" else "low, high"
+        raise ScenarioError(f"{name}: method {method!r} does not take {sorted(wrong)}; it takes {takes} "
+                            "(and log, integer)")
     for v in (rng.values or []) + [rng.start, rng.stop, rng.low, rng.high]:
         if v is not None:
             _check_number_given(p, key, v)

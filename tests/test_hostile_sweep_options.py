@@ -1,0 +1,85 @@
+"""Sweep files and sweep folders as a careless user names them: ``--set`` of a ``[vary."KEY"]`` or ``[set]``
+entry, options that a method would silently ignore, a misspelt method, and ``sweep summary``/``sweep plot``
+pointed at something that is not a sweep folder.
+
+Oracles: the CLI contract (exit 2, one ``h2loop: error:`` line naming the key, nothing written, no line printed
+before the error); the number of designs a sweep declares (a grid of ``num`` points per axis has their product).
+"""
+
+from pathlib import Path
+
+import pytest
+
+from h2loop.cli.main import main
+from h2loop.sweep import load_sweep
+from h2loop.sweep.designs import designs
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _sweep(tmp_path, body):
+    p = tmp_path / "s.toml"
+    p.write_text(f'scenario = "{ROOT / "scenarios" / "first_order_pi.toml"}"\n' + body)
+    return p
+
+
+GRID = '[vary."controller.kp"]\nstart = 0.5\nstop = 2.0\nnum = 4\n[vary."controller.ki"]\nvalues = [0.1, 0.2]\n'
+LHS = 'method = "lhs"\nsamples = 5\n[vary."controller.kp"]\nlow = 0.5\nhigh = 2.0\n'
+
+
+def _one_line(capsys, code, hint):
+    io = capsys.readouterr()
+    assert code == 2 and io.err.startswith("h2loop: error: ") and len(io.err.strip().splitlines()) == 1, io.err
+    assert hint in io.err and "Traceback" not in io.err, io.err
+    assert not io.out.strip(), io.out  # nothing printed before the error
+    return io.err
+
+
+@pytest.mark.parametrize("item,count", [
+    ("vary.controller.kp.num=3", 6),  # the dotted key of [vary."controller.kp"], then its field
+    ('vary."controller.kp".num=5', 10),  # the same in TOML's quoted form
+    ("vary.controller.ki.values=[0.1, 0.2, 0.3]", 12),
+    ("set.simulation.duration=2.0", 8),  # [set]'s key is a dotted scenario key too
+])
+def test_set_reaches_the_tables_named_by_dotted_keys(item, count, tmp_path):
+    from h2loop.io import parse_overrides
+
+    overrides = parse_overrides([item])
+    spec = load_sweep(_sweep(tmp_path, GRID), overrides)
+    assert len(designs(spec)) == count
+    if item.startswith("set."):
+        assert spec.base.scenario.duration == 2.0
+
+
+@pytest.mark.parametrize("body,item,hint", [
+    (GRID, "vary.controller.kp.num=0", "vary.controller.kp.num = 0 is out of range: valid is >= 1"),
+    (GRID, "vary.controller.kp.nmu=3", "unknown key 'vary.controller.kp.nmu'; did you mean 'vary.controller.kp.num'"),
+    (GRID, "vary.controller.kp=5", "vary.controller.kp = 5 must be a table"),
+    (GRID, "vary.controller.kpp.num=3", "did you mean 'controller.kp'"),
+    (GRID, "set.simulation.duration=abc", "simulation.duration = 'abc' is not a number"),
+    (GRID, "method=foo", "method = 'foo' is out of range: valid is one of 'grid', 'lhs' or 'random'"),
+    (GRID, "samples=5", "'samples' and 'seed' are for method \"lhs\" or \"random\""),
+    (GRID, "seed=3", "'samples' and 'seed' are for method \"lhs\" or \"random\""),
+    (GRID, "vary.controller.kp.low=1.0", "vary.controller.kp: method 'grid' does not take ['low']"),
+    (LHS, "vary.controller.kp.num=3", "vary.controller.kp: method 'lhs' does not take ['num']; it takes low, high"),
+    (LHS, "seed=-1", "seed = -1 is out of range: valid is >= 0"),
+])
+def test_mistakes_in_a_sweep_are_named_before_anything_runs(body, item, hint, tmp_path, capsys):
+    out = tmp_path / "o"
+    _one_line(capsys, main(["sweep", str(_sweep(tmp_path, body)), "--out", str(out), "--no-progress", "--set",
+                            item]), hint)
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("tool", [["summary", "--best", "ISE"], ["plot", "--metric", "ISE", "--x", "a", "--y", "b"]])
+def test_summary_and_plot_of_something_that_is_not_a_sweep_folder(tool, tmp_path, capsys):
+    (tmp_path / "file").write_text("x")
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("my notes")
+    cases = [("", "the sweep folder is '' (an empty name)"), (str(tmp_path / "none"), "does not exist"),
+             (str(tmp_path / "file"), "is not a folder"), (str(tmp_path / "empty"), "is not a sweep folder"),
+             (str(tmp_path / "mine"), "is not a sweep folder (no sweep.json)")]
+    for folder, hint in cases:
+        _one_line(capsys, main(["sweep", tool[0], folder, *tool[1:]]), hint)
+    assert sorted(p.name for p in (tmp_path / "mine").iterdir()) == ["notes.txt"]  # nothing written there
