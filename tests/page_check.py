@@ -7,14 +7,17 @@ import json
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 
 PROBE = ("<script>window.onload=()=>{const p=document.createElement('pre');p.id='probe';"
          "p.textContent=JSON.stringify({images:[...document.images].map(x=>({file:x.dataset.file||'',"
-         "width:x.complete?x.naturalWidth:0})),tables:document.querySelectorAll('table').length,"
+         "width:x.complete?x.naturalWidth:0,section:(x.closest('section')||{}).id||''})),tables:document.querySelectorAll('table').length,"
          "cells:[...document.querySelectorAll('table.comparison td')].map(c=>c.innerText),"
          "text:document.body.innerText});document.body.appendChild(p);}</script></body>")
+ROOT = Path(__file__).resolve().parents[1]
+CITED = re.compile(r"\b((?:docs|scenarios|sweeps|src)/[\w./-]+\.\w+)((?:,? (?:§\d+|and §\d+))*)")
 RAW_MARKDOWN = (r"!\[", r"\]\(", r"\*\*", r"```", r"^\s*\|.*\|\s*$", r"^#{1,6} ")
 
 
@@ -55,6 +58,18 @@ def assert_readable(seen: dict, declared: dict) -> None:
     assert "missing figure" not in text
     assert not re.search(r"\bnan\b", text, flags=re.I) and not re.search(r"-0\.0+ ?%", text)
     assert "spec §" not in text and "spec section" not in text
+    assert_citations_exist(text)
     for cell in seen["cells"]:
         assert not re.fullmatch(r"-?\d*\.?\d{7,}(e-?\d+)?", cell.strip()), cell
         assert cell.strip() not in ("SI", "SI/s"), cell
+
+
+def assert_citations_exist(text: str) -> None:
+    """Every file of the repository that ``text`` cites (``docs/studies/x.md §2``) exists, and each section it
+    names is a heading ``## §N`` of that file: the page cites only documents users have."""
+    for path, sections in CITED.findall(text):
+        f = ROOT / path.rstrip(".")
+        assert f.is_file(), f"the page cites {path}, which the repository does not hold"
+        headings = re.findall(r"^#+ §(\d+)\b", f.read_text(), flags=re.M)
+        for n in re.findall(r"§(\d+)", sections):
+            assert n in headings, f"the page cites {path} §{n}, which is not a section of it"

@@ -4,10 +4,6 @@ Run here in its reduced form (`--quick`); the full job runs under `make demo` / 
 Oracle: the files each study must write (issue contract) and the page's content rendered by headless chromium.
 """
 
-import re
-import shutil
-import subprocess
-
 import pytest
 
 from h2loop.cli.main import main
@@ -40,21 +36,15 @@ def test_index_has_one_section_per_study_with_tables_and_figures(demo_out):
 
 
 def test_index_renders_in_a_headless_browser(demo_out, tmp_path):
-    exe = shutil.which("chromium") or shutil.which("chromium-browser")
-    if exe is None:
-        pytest.skip("Debian's chromium is not installed (apt-get install chromium): the browser check is skipped")
-    page = (demo_out / "index.html").read_text()
-    probe = tmp_path / "probe.html"
-    probe.write_text(page.replace(
-        "</body>", "<script>window.onload=()=>{const i=[...document.images];document.title="
-        "'IMAGES '+i.length+' '+i.filter(x=>x.complete&&x.naturalWidth>0).length+' SECTIONS '+"
-        "document.querySelectorAll('section').length;}</script></body>"))
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             f"--user-data-dir={tmp_path / 'profile'}"]
-    dom = subprocess.run([exe, *flags, "--virtual-time-budget=10000", "--dump-dom", probe.as_uri()],
-                         capture_output=True, text=True, timeout=180, check=True).stdout
-    m = re.search(r"<title>IMAGES (\d+) (\d+) SECTIONS (\d+)</title>", dom)
-    assert m, dom[:300]
-    n_img, n_ok, n_sec = map(int, m.groups())
-    assert n_img == n_ok and n_img >= 3 * len(STUDIES) and n_sec == len(STUDIES)
+    """Oracle: the PNG files each study wrote into its folder, each decoded by headless chromium
+    (naturalWidth > 0) inside that study's section; no raw Markdown, nan or -0.0 % in the page's text, and every
+    document it cites is in the repository."""
+    from page_check import assert_readable, probe
+
+    seen = probe(demo_out / "index.html", tmp_path)
+    written = {(name, p.name) for name in STUDIES for p in (demo_out / name).glob("*.png")}
+    assert len(written) >= 3 * len(STUDIES)
+    decoded = {(i["section"], i["file"]) for i in seen["images"] if i["width"] > 0}
+    assert written <= decoded, sorted(written - decoded)
+    assert len(seen["images"]) == len(written)  # nothing shown twice, nothing from elsewhere
+    assert_readable(seen, {f for _, f in written})

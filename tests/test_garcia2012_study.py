@@ -73,16 +73,16 @@ def test_optimisation_tuner_does_not_worsen_simc(result):
 
 
 def test_report_page_shows_every_declared_figure(result, tmp_path):
-    """Oracle: the figures the study declares (``garcia2012_figures.declared_figures(quick=True)``), each
-    decoded by headless chromium in the page (naturalWidth > 0); the page's text has no raw Markdown, nan
-    or -0.0 %."""
+    """Oracle: the figures the study declares (``garcia2012_figures.declared_figures(quick=True)``),
+    which are the PNG files it wrote, each decoded by headless chromium in the page (naturalWidth > 0); the
+    page's text has no raw Markdown, nan or -0.0 %, and cites only documents of the repository."""
     from h2loop.studies import garcia2012_figures
     from h2loop.studies.index import write_index
     from page_check import assert_readable, probe
 
     r = result
     declared = garcia2012_figures.declared_figures(quick=True)
-    assert set(declared) == {Path(f).name for f in r["figures"]}
+    assert set(declared) == {Path(f).name for f in r["figures"]} == {p.name for p in r["dir"].glob("*.png")}
     seen = probe(write_index(r["dir"].parent, {"garcia2012": r}), tmp_path)
     assert_readable(seen, declared)
 

@@ -89,16 +89,16 @@ def test_scenario_files_validate_with_overrides(name):
 
 
 def test_report_page_shows_every_declared_figure(quick, tmp_path):
-    """Oracle: the figures the study declares (``hung2020_figures.declared_figures(quick=True)``), each
-    decoded by headless chromium in the page (naturalWidth > 0); the page's text has no raw Markdown, nan
-    or -0.0 %."""
+    """Oracle: the figures the study declares (``hung2020_figures.declared_figures(quick=True)``),
+    which are the PNG files it wrote, each decoded by headless chromium in the page (naturalWidth > 0); the
+    page's text has no raw Markdown, nan or -0.0 %, and cites only documents of the repository."""
     from h2loop.studies import hung2020_figures
     from h2loop.studies.index import write_index
     from page_check import assert_readable, probe
 
     out, res, _ = quick
     declared = hung2020_figures.declared_figures(quick=True)
-    assert set(declared) == {Path(f).name for f in res["figures"]}
+    assert set(declared) == {Path(f).name for f in res["figures"]} == {p.name for p in (out / "hung2020").glob("*.png")}
     seen = probe(write_index(out, {"hung2020": res}), tmp_path)
     assert_readable(seen, declared)
 

@@ -76,16 +76,16 @@ def test_pareto_mask_definition():
 
 
 def test_report_page_shows_every_declared_figure(result, tmp_path):
-    """Oracle: the figures the study declares (``maghfiroh2020_figures.declared_figures(quick=True)``), each
-    decoded by headless chromium in the page (naturalWidth > 0); the page's text has no raw Markdown, nan
-    or -0.0 %."""
+    """Oracle: the figures the study declares (``maghfiroh2020_figures.declared_figures(quick=True)``),
+    which are the PNG files it wrote, each decoded by headless chromium in the page (naturalWidth > 0); the
+    page's text has no raw Markdown, nan or -0.0 %, and cites only documents of the repository."""
     from h2loop.studies import maghfiroh2020_figures
     from h2loop.studies.index import write_index
     from page_check import assert_readable, probe
 
     d, r, _ = result
     declared = maghfiroh2020_figures.declared_figures(quick=True)
-    assert set(declared) == {Path(f).name for f in r["figures"]}
+    assert set(declared) == {Path(f).name for f in r["figures"]} == {p.name for p in d.glob("*.png")}
     seen = probe(write_index(d.parent, {"maghfiroh2020": r}), tmp_path)
     assert_readable(seen, declared)
 
