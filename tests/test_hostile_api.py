@@ -96,3 +96,20 @@ def test_a_signal_that_would_be_ignored_is_refused_and_a_new_one_is_logged(loop)
     extra = dict(scenario.signals, wind=Constant(2.0))
     tr = h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=extra))
     assert np.all(tr["wind [-]"] == 2.0)
+
+
+def test_a_run_too_long_to_hold_is_refused_before_anything_is_allocated(loop):
+    """Oracle: the documented limits (:data:`h2loop.sim.plan.MAX_TICKS`, :data:`~h2loop.sim.plan.MAX_VALUES`);
+    without them 1e9 s at a 0.1 s tick asked XLA for 480 GB and died with RESOURCE_EXHAUSTED."""
+    from h2loop.core.errors import ParameterError
+    from h2loop.sim.plan import MAX_TICKS, MAX_VALUES
+
+    system, scenario = loop
+    tick = system.controllers[0].sample_time
+    long = dataclasses.replace(scenario, duration=tick * MAX_TICKS * 10, log_interval=tick * MAX_TICKS)
+    with pytest.raises(ParameterError, match=r"simulation\.duration = .* at most 1e\+09 base ticks"):
+        h2loop.simulate(system.plant, system.controllers, long)
+    rows = MAX_VALUES // 6 + 10  # six columns: time, output, input, disturbance, measured output, reference
+    dense = dataclasses.replace(scenario, duration=tick * rows, log_interval=tick)
+    with pytest.raises(ParameterError, match=r"simulation\.log_interval = .* at most 1e\+08 values"):
+        h2loop.simulate(system.plant, system.controllers, dense)

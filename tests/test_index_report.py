@@ -95,3 +95,13 @@ def test_headless_browser_renders_tables_and_images(fake_run, tmp_path):
     assert_readable(seen, {"fig1.png": "Figure 1: a line"})
     assert ("Of 2 published numbers, 1 are reproduced within 5 % and 1 within 20 %; the other 1: 1 not yet "
             "explained") in seen["text"]
+
+
+def test_a_row_that_holds_by_definition_is_not_rated(tmp_path):
+    """Oracle: the summary's rule (a baseline's 100 % of itself is left out of the counts): its table row is
+    shaded as not rated, not as reproduced within 5 %."""
+    (tmp_path / "s").mkdir()
+    rows = [Row("PID energy", "%", 100.0, 100.0, "Table 4", cause="definition"),
+            Row("fuzzy-PID energy", "%", 96.4, 96.0, "Table 4")]
+    page = write_index(tmp_path, {"s": {"title": "S", "rows": rows}}).read_text()
+    assert '<tr class="na"><td>PID energy</td>' in page and '<tr class="ok"><td>fuzzy-PID energy</td>' in page
