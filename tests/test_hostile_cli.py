@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SCEN = ROOT / "scenarios" / "first_order_pi.toml"
 
 
-@pytest.mark.parametrize("cmd", [[], ["sweep"], ["sweep", "summary"], ["sweep", "plot"], ["run"]])
+@pytest.mark.parametrize("cmd", [[], ["sweep"], ["sweep", "summary"], ["sweep", "plot"], ["run"], ["params"],
+                                 ["params", "list"], ["params", "show"], ["reproduce"], ["demo"]])
 def test_help_shows_no_suppressed_entries(cmd):
     r = subprocess.run([sys.executable, "-m", "h2loop.cli.main", *cmd, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "usage: h2loop" in r.stdout and "SUPPRESS" not in r.stdout, r.stdout
