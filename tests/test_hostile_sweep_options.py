@@ -83,3 +83,35 @@ def test_summary_and_plot_of_something_that_is_not_a_sweep_folder(tool, tmp_path
     for folder, hint in cases:
         _one_line(capsys, main(["sweep", tool[0], folder, *tool[1:]]), hint)
     assert sorted(p.name for p in (tmp_path / "mine").iterdir()) == ["notes.txt"]  # nothing written there
+
+
+def test_a_chunk_too_large_to_hold_is_refused_with_the_largest_that_fits(tmp_path, capsys):
+    """Oracle: the documented limit :data:`h2loop.sweep.driver.MAX_CHUNK_VALUES` and the count by hand: 1e5 s
+    logged every 0.1 s is 1e6 + 1 rows of 6 columns per design, so at most 2e9 // 6000006 = 333 designs a chunk
+    (1000 asked XLA for 48 GB and died with RESOURCE_EXHAUSTED); a chunk is never larger than the sweep (8
+    designs of the same length pass)."""
+    head = 'chunk_size = 1000\n[set]\n"simulation.duration" = 1e5\n'
+    p = _sweep(tmp_path, head + GRID.replace("num = 4", "num = 400"))
+    out = tmp_path / "o"
+    _one_line(capsys, main(["sweep", str(p), "--out", str(out), "--no-progress"]),
+              "chunk_size = 1000 is out of range: valid is at most 333 designs here")
+    assert not out.exists()
+    from h2loop.sweep.driver import _check_keep
+
+    _check_keep(load_sweep(_sweep(tmp_path, head + GRID)), 8)
+
+
+def test_out_of_memory_is_one_line(tmp_path, capsys, monkeypatch):
+    """Oracle: the CLI contract; XLA's error text as jax raises it when an allocation fails."""
+    import jax
+
+    import h2loop.io
+
+    def exhausted(*a, **k):
+        raise jax.errors.JaxRuntimeError("RESOURCE_EXHAUSTED: Out of memory allocating 480000000048 bytes.")
+
+    monkeypatch.setattr(h2loop.io, "run_spec", exhausted)
+    out = tmp_path / "o"
+    code = main(["run", str(ROOT / "scenarios" / "first_order_pi.toml"), "--out", str(out)])
+    err = _one_line(capsys, code, "h2loop: error: out of memory (Out of memory allocating 480000000048 bytes.)")
+    assert "lower chunk_size" in err and not out.exists()

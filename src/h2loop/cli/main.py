@@ -118,6 +118,12 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("h2loop: interrupted", file=sys.stderr)
         return 130
+    except RuntimeError as e:  # XLA's RESOURCE_EXHAUSTED: too much for this machine's memory, said in one line
+        if "RESOURCE_EXHAUSTED" not in str(e):
+            raise
+        print(f"h2loop: error: out of memory ({str(e).split(':', 2)[-1].strip()[:120]}): lower chunk_size, "
+              "lengthen simulation.log_interval or shorten the duration", file=sys.stderr)
+        return 2
 
 
 def _enable_cache():

@@ -17,7 +17,11 @@ from .dataset import scan, set_aside
 from .designs import design_key, designs
 from .folder import claim
 
-__all__ = ["run_sweep", "SweepReport", "plan_chunks"]
+__all__ = ["run_sweep", "SweepReport", "plan_chunks", "MAX_CHUNK_VALUES"]
+
+MAX_CHUNK_VALUES = 2 * 10**9
+"""Most logged values in one chunk (``chunk_size`` designs times each design's rows times columns): a chunk's
+trajectories are held at once, 8 bytes a value (2e9 values are 16 GB, a large GPU's share)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,7 +74,7 @@ def run_sweep(spec, out_dir, *, backend: str = "local", workers: int | None = No
         check_scheduler(scheduler)
     all_designs = designs(spec)
     keys = {design_key(spec.fingerprint, d) for d in all_designs}
-    _check_keep(spec)
+    _check_keep(spec, len(all_designs))
     with claim(out_dir, spec, keys, len(all_designs), replace=replace) as out:
         try:
             return _run(spec, out, all_designs, backend, workers, scheduler, progress, overrides)
@@ -90,21 +94,26 @@ def check_workers(workers):
         raise ParameterError("--workers", workers, f"a whole number in [1, {MAX_WORKERS}]")
 
 
-def _check_keep(spec):
-    """Kept trajectory columns exist (checked here when the system derives no columns after the run)."""
-    if not spec.keep.trajectories:
-        return
+def _check_keep(spec, n_designs: int):
+    """A chunk's logged trajectories fit in memory, and the kept trajectory columns exist (checked here when
+    the system derives no columns after the run)."""
     from ..core.errors import UnknownNameError
     from ..io.run import prepare
     from ..sim.plan import make_plan
 
     system, scenario = prepare(spec.base)
-    if system.postprocess is not None:
+    plan = make_plan(system.plant, system.controllers, scenario)  # a run too long for one design: refused here
+    per_design = (plan.n_ticks // plan.log_every + 1) * len(plan.columns)
+    if min(spec.chunk_size, n_designs) * per_design > MAX_CHUNK_VALUES:
+        raise ParameterError("chunk_size", spec.chunk_size, f"at most {max(1, MAX_CHUNK_VALUES // per_design)} "
+                             f"designs here: a chunk holds every design's logged trajectory ({per_design:.3g} "
+                             f"values each) and the limit is {MAX_CHUNK_VALUES:.0e} values; or lengthen "
+                             "simulation.log_interval")
+    if not spec.keep.trajectories or system.postprocess is not None:
         return  # derived columns: checked on the first chunk's trajectories
-    columns = make_plan(system.plant, system.controllers, scenario).columns
     for name in spec.keep.trajectories:
-        if name not in columns:
-            raise UnknownNameError("column in keep.trajectories", name, columns)
+        if name not in plan.columns:
+            raise UnknownNameError("column in keep.trajectories", name, plan.columns)
 
 
 def _run(spec, out, all_designs, backend, workers, scheduler, progress, overrides):
