@@ -139,3 +139,33 @@ def test_deep_overrides_are_refused(tmp_path, capsys):
     key = ".".join(["plant"] + ["a"] * 200)
     _refused(capsys, ["run", str(SCEN), "--out", str(tmp_path / "o"), "--set", f"{key}=1"],
              "nested deeper than 32", tmp_path / "o")
+
+
+@pytest.mark.parametrize("kind,hint", [
+    ("huge", "column 'v [-]' = 1e+300 at row 1 is out of range: valid is a finite number with |x| <= 1e+12"),
+    ("nan", "column 'v [-]' has a missing or non-finite value at row 1"),
+    ("folder", "is not a regular file (a folder, device or pipe)"),
+    ("fifo", "is not a regular file (a folder, device or pipe)"),
+    ("large", "is too large (60 bytes): the limit is 0 MiB (50 bytes)"),
+])
+def test_table_signal_files_alike(kind, hint, tmp_path, capsys, monkeypatch):
+    """A ``kind = "table"`` signal's data file: values bounded as the scenario's own numbers, only regular
+    files (a FIFO would block), a size limit (:data:`h2loop.io.table_signal.MAX_TABLE_BYTES`) in the message."""
+    import h2loop.io.table_signal as table_signal
+
+    data = tmp_path / "t.csv"
+    head = "time [s],v [-]\n0,1\n"
+    if kind == "folder":
+        data.mkdir()
+    elif kind == "fifo":
+        os.mkfifo(data)
+    else:
+        data.write_text(head + {"huge": "1,1e300\n", "nan": "1,nan\n", "large": "#" * (60 - len(head))}[kind])
+    if kind == "large":
+        monkeypatch.setattr(table_signal, "MAX_TABLE_BYTES", 50)
+    scen = tmp_path / "s.toml"
+    scen.write_text(SCEN.read_text() + '[signals.extra]\nkind = "table"\nfile = "t.csv"\ncolumn = "v [-]"\n')
+    out = tmp_path / "o"
+    t0 = time.monotonic()
+    _refused(capsys, ["run", str(scen), "--out", str(out)], hint, out)
+    assert time.monotonic() - t0 < 60  # a FIFO is not opened

@@ -9,7 +9,8 @@ Scenario form::
     time_column = "time [s]"         # default
     interpolation = "linear"         # linear | hold (zero-order hold: value i from time i on)
 
-The time column must be finite and strictly increasing; the values finite. The unit in the column label is
+The time column must be finite and strictly increasing; the values finite, of magnitude at most 1e12, in a
+file of at most :data:`MAX_TABLE_BYTES`. The unit in the column label is
 checked against the ``unit`` key when given (``unit = "-"``). Linear interpolation holds the end values
 outside the table (:class:`~h2loop.core.signal.PiecewiseLinear`); hold is
 :class:`~h2loop.core.signal.Steps`.
@@ -28,6 +29,8 @@ from ..core.signal import PiecewiseLinear, Steps
 __all__ = ["table_signal", "read_table", "FIELDS"]
 
 FIELDS = ("kind", "file", "column", "time_column", "interpolation", "unit")
+MAX_TABLE_BYTES = 256 * 2**20
+"""Largest table file read (256 MiB, some ten million rows of a CSV): the whole file is held in memory."""
 _UNIT = re.compile(r"\[([^\]]*)\]\s*$")
 
 
@@ -35,6 +38,17 @@ def read_table(path: Path, columns) -> dict:
     """The named columns of a CSV or Parquet file as float arrays; errors name the file and the column."""
     import pandas as pd
 
+    from .scenario_file import SIGNAL_LIMIT
+
+    try:
+        size = path.stat().st_size
+    except OSError as e:
+        raise ScenarioError(f"cannot read table file {path}: {e.strerror or e}") from None
+    if not path.is_file():
+        raise ScenarioError(f"table file {str(path)!r} is not a regular file (a folder, device or pipe)")
+    if size > MAX_TABLE_BYTES:
+        raise ScenarioError(f"table file {path.name} is too large ({size} bytes): the limit is "
+                            f"{MAX_TABLE_BYTES // 2**20} MiB ({MAX_TABLE_BYTES} bytes)")
     try:
         if path.suffix.lower() == ".parquet":
             df = pd.read_parquet(path)
@@ -55,6 +69,11 @@ def read_table(path: Path, columns) -> dict:
         if not np.all(np.isfinite(a)):
             raise ScenarioError(f"table file {path.name}: column {c!r} has a missing or non-finite value at row "
                                 f"{int(np.argmin(np.isfinite(a)))}")
+        big = np.abs(a) > SIGNAL_LIMIT
+        if np.any(big):
+            i = int(np.argmax(big))
+            raise ScenarioError(f"table file {path.name}: column {c!r} = {a[i]:g} at row {i} is out of range: valid "
+                                f"is a finite number with |x| <= {SIGNAL_LIMIT:g}")
         out[c] = a
     return out
 
