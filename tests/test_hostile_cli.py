@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SCEN = ROOT / "scenarios" / "first_order_pi.toml"
 
 
-@pytest.mark.parametrize("cmd", [[], ["sweep"], ["sweep", "summary"], ["sweep", "plot"], ["run"]])
+@pytest.mark.parametrize("cmd", [[], ["sweep"], ["sweep", "summary"], ["sweep", "plot"], ["run"], ["params"],
+                                 ["params", "list"], ["params", "show"], ["reproduce"], ["demo"]])
 def test_help_shows_no_suppressed_entries(cmd):
     r = subprocess.run([sys.executable, "-m", "h2loop.cli.main", *cmd, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "usage: h2loop" in r.stdout and "SUPPRESS" not in r.stdout, r.stdout
@@ -29,7 +30,8 @@ def test_help_shows_no_suppressed_entries(cmd):
     ("plant.gain=1,5", "plant.gain = '1,5' is not a number"),
     ("simulation.duration=abc", "simulation.duration = 'abc' is not a number"),
     ("simulation.max_steps=many", "simulation.max_steps = 'many' is not a number"),
-    ("initial.output=abc", "initial.output = 'abc' is out of range: valid is a finite number"),
+    ("initial.output=abc", "initial.output = 'abc' is not a number"),
+    ("initial.output=1e308", "initial.output = 1e+308 is out of range: valid is a finite number with |x| <= 1e+12"),
     ("initial.output=nan", "initial.output = nan"),
     ("signals.reference.after=abc", "signals.reference.after = 'abc'"),
     ("signals.reference.after=1e308", "signals.reference.after = 1e+308"),
