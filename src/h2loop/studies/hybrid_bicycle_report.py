@@ -26,10 +26,10 @@ FIGURES = {
 }
 """Every figure the study writes (file name → caption)."""
 CAUSES = {
-    "estimate": "the spec's number is a quasi-static hand estimate from segment means (hybrid.md §8.3, '≈'), "
-                "not a test value",
-    "by time": "the spec's stack-only speeds are those of the 120 s time staircase; the study rides the same "
-               "grades by distance",
+    "estimate": "the reference number is a quasi-static hand estimate from segment means (docs/studies/"
+                "hybrid_bicycle.md §3), not a test value",
+    "by time": "the reference stack-only speeds are those of the 120 s time staircase; the study rides the "
+               "same grades by distance",
 }
 """The study's own causes of deviation (with :data:`h2loop.studies.comparison.CAUSES`)."""
 
@@ -177,7 +177,7 @@ def _findings(df) -> list[str]:
     ok = df[df["status"] == "ok"]
     out = []
     over = ok[ok[M("peak charge C-rate [1/h]")] > 1.0]
-    out.append(f"Charging above 1 C (the 10 Hz charge protection acts on a stale demand, hybrid.md §12.10): "
+    out.append(f"Charging above 1 C (the 10 Hz charge protection acts on a stale demand): "
                f"{len(over)} of {len(ok)} designs, peak {fmt_number(ok[M('peak charge C-rate [1/h]')].max())} C.")
     th = ok[ok["ems"] == "thermostat"]
     low = th[th[M("cell_voltage_window_left")] > 0.5]
@@ -188,7 +188,7 @@ def _findings(df) -> list[str]:
                f"off): {len(never)} of {int((th['route'] == 'R1').sum())}, from "
                f"{fmt_number(never[CAP].min()) if len(never) else '–'} Ah.")
     out.append(f"Largest stack ramp {fmt_number(ok[M('max stack ramp [W/s]')].max())} W/s: above the 50 W/s ramp "
-               "limit where the charge protection cuts the command (counted as at the limit, §12.5).")
+               "limit where the charge protection cuts the command (counted as at the limit).")
     return out
 
 
@@ -218,8 +218,8 @@ def report_text(df, bases: dict, answers: list[dict], info: dict, residual: floa
     parts = [
         "# Hybrid bicycle: can a smaller stack with a battery ride the hung2020 slopes?",
         "",
-        "Spec: hybrid.md §8. The fuel-cell + battery bicycle (stack → buck-boost DC/DC → 36 V battery bus → hub "
-        "motor) rides the reference routes by distance at 10.19 m/s (RK4, 1 ms; 10 ms ticks; EMS at 10 Hz). "
+        "Method: docs/studies/hybrid_bicycle.md §1 and §2. The fuel-cell + battery bicycle (stack → buck-boost "
+        "DC/DC → 36 V battery bus → hub motor) rides the reference routes by distance at 10.19 m/s (RK4, 1 ms; 10 ms ticks; EMS at 10 Hz). "
         f"{n} designs through `h2loop sweep`, one sweep per energy manager and route ({grid_text}); the sweep "
         "files are in `sweeps/` and re-run with `h2loop sweep`." + (" Reduced run (--quick)." if quick else ""),
         "",
@@ -248,8 +248,9 @@ def report_text(df, bases: dict, answers: list[dict], info: dict, residual: floa
         "",
         "## Published versus reproduced",
         "",
-        "The spec's own numbers: the stack-only reference by distance (§12.9) and its quasi-static estimates "
-        "(§8.1, §8.3), which are not test values.",
+        "The reference numbers of docs/studies/hybrid_bicycle.md §3: the stack-only e-bike by distance from an "
+        "independent implementation and the quasi-static estimates of the design specification, which are not "
+        "test values.",
         "",
         table,
         "",
