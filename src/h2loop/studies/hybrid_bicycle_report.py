@@ -219,7 +219,8 @@ def report_text(df, bases: dict, answers: list[dict], info: dict, residual: floa
         "# Hybrid bicycle: can a smaller stack with a battery ride the hung2020 slopes?",
         "",
         "Method: docs/studies/hybrid_bicycle.md §1 and §2. The fuel-cell + battery bicycle (stack → buck-boost "
-        "DC/DC → 36 V battery bus → hub motor) rides the reference routes by distance at 10.19 m/s (RK4, 1 ms; 10 ms ticks; EMS at 10 Hz). "
+        "DC/DC → 36 V battery bus → hub motor) rides the reference routes by distance at 10.19 m/s (RK4, 1 ms; "
+        "10 ms ticks; EMS at 10 Hz). "
         f"{n} designs through `h2loop sweep`, one sweep per energy manager and route ({grid_text}); the sweep "
         "files are in `sweeps/` and re-run with `h2loop sweep`." + (" Reduced run (--quick)." if quick else ""),
         "",
