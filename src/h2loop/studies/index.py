@@ -71,7 +71,8 @@ def _comparison_html(rows) -> str:
         rel = r.rel_error
         cells = (html.escape(r.quantity), html.escape(r.unit), fmt_number(r.published, 6), fmt_number(r.reproduced),
                  fmt_percent(rel), html.escape(r.source), html.escape(r.note))
-        out.append(f'<tr class="{deviation_class(rel)}"><td>{cells[0]}</td><td>{cells[1]}</td>'
+        cls = "na" if r.cause == "definition" else deviation_class(rel)  # a baseline's 100 % of itself
+        out.append(f'<tr class="{cls}"><td>{cells[0]}</td><td>{cells[1]}</td>'
                    f'<td class="num">{cells[2]}</td><td class="num">{cells[3]}</td><td class="num dev">{cells[4]}'
                    f"</td><td>{cells[5]}</td><td>{cells[6]}</td></tr>")
     out.append("</tbody></table>")
@@ -155,7 +156,7 @@ def write_index(out, results: dict, wall: float | None = None) -> Path:
             '<span style="background:#d7f2dc">&lt; 5 %</span><span style="background:#fbf0c4">&lt; 20 %</span>'
             '<span style="background:#f7d0cc">≥ 20 %</span><span style="background:#eee">no number</span></p>')
     body = "\n".join(_study_section(out, n, r) for n, r in results.items())
-    page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>h2loop: the three studies</title>'
-            f"<style>{_CSS}</style></head><body><h1>h2loop: the seed studies reproduced</h1>{head}"
+    page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>h2loop: the studies</title>'
+            f"<style>{_CSS}</style></head><body><h1>h2loop: the seed studies reproduced and the hybrid study</h1>{head}"
             f"<nav>{nav}</nav>{body}</body></html>\n")
     return write_text(out / "index.html", page)

@@ -3,7 +3,8 @@
 Over the ticks ``n = 0..n_f`` (``n_f`` the finish tick, else the last):
 
 - hydrogen ``m_H2 = 2.01588 g/mol n_H2`` and g/km; SOC-corrected (Zheng, Oh, Park & Cha 2012, IJHE 37, 1790)
-  ``n_corr = n_H2 + E_bch/(2F V_LHV η̄_st η_fc)``, ``η̄_st = E_fc/(2F V_LHV n_H2)``;
+  ``n_corr = n_H2 + E_bch/(2F V_LHV η̄_st η_fc)``, ``η̄_st = E_fc/(2F V_LHV n_H2)`` (NaN, undefined, when the
+  stack delivered less than 1 J: no mean efficiency to price the battery's energy with);
 - charge sustaining ``ΔSOC = z_f − z_0`` (sustained if ``|ΔSOC| ≤ 0.01``);
 - stack ramp statistics on EMS ticks ``r_m = (P_m − P_{m−1})/T_e``: max, RMS, 95th percentile of ``|r|``, share at
   the limit (``|r| ≥ R (1 − 1e-9)``); thermostat switchings;
@@ -67,13 +68,15 @@ def _rating(cols, ts):
     return out
 
 
-def metrics(cols, plant_params, length, *, ts=0.01, te=0.1, p_initial=0.0, ramp_limit=50.0, v_ref=10.19,
-            stack_constants=None) -> dict:
+def metrics(cols, plant_params, length, *, ts=0.01, te=0.1, p_initial=None, ramp_limit=50.0, v_ref=10.19) -> dict:
     """The metrics of the module docstring from one run's columns (cut at the finish tick).
 
-    ``plant_params`` is the composite's params (battery layout, converter efficiency, stack ``lhv_voltage`` and
-    ``faraday``); ``p_initial`` the ramp memory ``P_{−1}`` [W]; ``ramp_limit`` [W/s]; ``v_ref`` [m/s].
+    ``plant_params`` is the run's composite params (battery layout, converter efficiency, stack ``lhv_voltage``
+    and ``faraday``); ``p_initial`` the ramp memory ``P_{−1}`` [W] (default: the energy manager's logged
+    ``ramp start power [W]``); ``ramp_limit`` [W/s]; ``v_ref`` [m/s].
     """
+    if p_initial is None:
+        p_initial = float(np.asarray(cols["ramp start power [W]"])[0])
     bat, sp = plant_params["battery"], plant_params["stack"]
     eta_fc = float(plant_params["fcc"]["efficiency"])
     q_p = float(bat["parallel"] * bat["capacity"])
@@ -84,8 +87,9 @@ def metrics(cols, plant_params, length, *, ts=0.01, te=0.1, p_initial=0.0, ramp_
     m_h2 = H2_MOLAR_MASS * n_h2
     out["hydrogen [g]"], out["hydrogen [g/km]"] = m_h2, 1000.0 * m_h2 / max(x_f, 1e-9)
     two_f_v = 2.0 * float(sp["faraday"]) * float(sp["lhv_voltage"])
-    eta_st = e_fc / (two_f_v * n_h2) if n_h2 > 0 else 0.0
-    n_corr = n_h2 + (e_bch / (two_f_v * eta_st * eta_fc) if eta_st > 0 else 0.0)
+    ran = e_fc >= 1.0 and n_h2 > 0  # a stack that never ran (thermostat off all ride) has no η̄_st
+    eta_st = e_fc / (two_f_v * n_h2) if ran else 0.0
+    n_corr = n_h2 + e_bch / (two_f_v * eta_st * eta_fc) if ran else float("nan")
     out["stack mean efficiency [-]"] = eta_st
     out["SOC-corrected hydrogen [g/km]"] = 1000.0 * H2_MOLAR_MASS * n_corr / max(x_f, 1e-9)
     z = np.asarray(cols["battery SOC [-]"])
