@@ -111,6 +111,9 @@ def test_targets_only():
     targets = {"end": ("position [m]", "final", 4.0, 1.0), "mean": ("position [m]", "mean", 3.0, 1.0)}
     res = fit_system(_line_system(), scen, None, {"line.b": (0.1, 0.0, 5.0)}, {}, targets=targets)
     np.testing.assert_allclose(res["line.b"], 0.44, rtol=1e-8)
+    assert res.targets["end"]["fitted"] == pytest.approx(4.4, rel=1e-8)  # 10 b
+    assert res.targets["mean"]["fitted"] == pytest.approx(2.2, rel=1e-8)  # 5 b
+    assert res.as_dict()["targets"]["end"]["target"] == 4.0
 
 
 def test_unidentifiable_pair_is_warned():

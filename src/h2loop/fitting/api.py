@@ -81,8 +81,15 @@ def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, 
     sol = solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
     _check_finite(problem, sol)
     st = identifiability(problem.keys, sol.theta, sol.residuals, sol.jacobian)
+    targets = {}
+    if problem.targets:
+        import jax
+
+        reached = np.asarray(jax.jit(problem.statistics)(jax.numpy.asarray(sol.theta)))
+        targets = {name: {"column": col, "statistic": stat, "target": value, "fitted": float(got)}
+                   for (name, (col, stat, value, _)), got in zip(problem.targets.items(), reached, strict=True)}
     return FitResult(problem.keys, sol.theta, problem.start, st["ci95"], st["correlation"], sol.cost,
-                     sol.iterations, sol.status, st["warnings"], st, problem, sol)
+                     sol.iterations, sol.status, st["warnings"], st, problem, sol, targets)
 
 
 def _check_finite(problem, sol):

@@ -45,6 +45,8 @@ class FitResult:
     stats: dict
     problem: object = dataclasses.field(repr=False)
     solution: object = dataclasses.field(repr=False)
+    targets: dict = dataclasses.field(default_factory=dict)
+    """Scalar targets: ``name -> {"column", "statistic", "target", "fitted"}`` (the statistic at the fit)."""
 
     def __getitem__(self, key: str) -> float:
         """The fitted value of ``key``."""
@@ -62,5 +64,6 @@ class FitResult:
             "residual variance": self.stats["residual_variance"],
             "degrees of freedom": self.stats["dof"],
             "starts": {"count": len(self.solution.costs), "costs": self.solution.costs.tolist()},
+            "targets": self.targets,
             "warnings": list(self.warnings),
         }
