@@ -135,6 +135,9 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
         tuned[s] = (pick[0].kp, pick[0].ki, pick[1].kp, pick[1].ki)
 
     say("optimisation tuner (ISE + λ·effort, Nelder-Mead from SIMC)")
+    # the five structures share one compiled loop (garcia2012_pairing): compile it once here, before two
+    # threads would both miss the cache and compile it twice
+    opt.cost(ctx, todo[0], tuned[todo[0]])
     res["optimised"] = _each(lambda s: opt.optimise(ctx, s, tuned[s], 15 if quick else 20), todo)
 
     say("reachability of the published targets")

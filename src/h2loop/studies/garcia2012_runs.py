@@ -1,9 +1,11 @@
 """The simulations and steady-state analyses of the garcia2012 study (García et al. 2012; spec reformer.md).
 
 One :class:`Context` per parameter set holds the plant, its nominal point and a jitted steady-state map.
-Every closed-loop run of a structure uses the same signal layout (two-level :class:`Steps` for both
-set-points and every non-manipulated input), so a structure compiles once and its set-point, disturbance
-and operating-point runs reuse the compiled loop.
+Every run, closed loop of any structure or open-loop step, uses the same signal layout (two-level
+:class:`Steps` for both set-points and all six inputs) and the same controller,
+:class:`~h2loop.studies.garcia2012_pairing.PairingPI`, whose pairing is a parameter: runs of the same
+length share one compiled loop whatever the structure (the optimisation tuner's five structures compile
+once; the open-loop steps reuse structure 1's 1000 s loop).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from ..models.reformer import march
 from ..models.reformer.reactor import INPUTS
 from ..sim import simulate
 from ..systems import reformer as ref
+from .garcia2012_pairing import PairingPI, open_loop_params, pairing_params
 
 __all__ = [
     "Context",
@@ -120,24 +123,39 @@ def reachability(ctx: Context, structure: int, d_h2: float, d_co: float, G=None,
 
 
 def _signals(ctx, structure, refs, dist):
-    """Two-level steps for both references and every non-manipulated input."""
+    """Two-level steps for both references and all six inputs (those a loop writes stay at their operating
+    value; the signal layout is the same for every structure, so is the compiled loop)."""
     sig = {}
     for name, y, (t, a, b) in zip(ref.REFERENCES, ctx.y0, refs, strict=True):
         sig[name] = Steps([0.0, t], [y * a, y * b])
     for i, n in enumerate(INPUT_NAMES):
-        if n not in ref.STRUCTURES[structure]:
-            t, a, b = dist.get(n, (1.0, 1.0, 1.0))
-            sig[n] = Steps([0.0, t], [ctx.u0[i] * a, ctx.u0[i] * b])
+        t, a, b = dist.get(n, (1.0, 1.0, 1.0))
+        sig[n] = Steps([0.0, t], [ctx.u0[i] * a, ctx.u0[i] * b])
     return sig
 
 
+def _held(sig) -> np.ndarray:
+    """The six input signals at t = 0 (what the plant sees before the first tick)."""
+    return np.array([float(sig[n](0.0)) for n in INPUT_NAMES])
+
+
+def _controller(params, sample_time: float = 1.0) -> PairingPI:
+    return PairingPI(params, ref.REFERENCES, sample_time)
+
+
 def open_loop_step(ctx: Context, name: str, rel: float, duration: float):
-    """Open-loop response (t, F_H2, F_CO) to a step ``rel`` of input ``name`` at t = 0 from nominal."""
-    sig = {
+    """Open-loop response (t, F_H2, F_CO) to a step ``rel`` of input ``name`` at t = 0 from nominal.
+
+    Run as a :class:`PairingPI` with no loop (every input follows its signal, the references are unused), so
+    it shares the closed loops' compiled program of the same length.
+    """
+    sig = {r: Steps([0.0, duration], [y, y]) for r, y in zip(ref.REFERENCES, ctx.y0, strict=True)}
+    sig |= {
         n: Steps([-1.0, 0.0], [ctx.u0[i], ctx.u0[i] * (1 + rel * (n == name))])
         for i, n in enumerate(INPUT_NAMES)
     }
-    tr = simulate(ctx.plant, None, Scenario(duration, sig, solver=SOLVER, tick=1.0))
+    cp = open_loop_params(_held(sig))
+    tr = simulate(ctx.plant, _controller(cp), Scenario(duration, sig, solver=SOLVER), controller_params=cp)
     return tr.t, np.asarray(tr["F_H2 [mol/s]"]), np.asarray(tr["F_CO [mol/s]"])
 
 
@@ -180,9 +198,9 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
     steady state of other inputs (an operating point; references and the controller bias follow it).
     """
     refs = refs or ((duration, 1.0, 1.0), (duration, 1.0, 1.0))
-    ctrl = ref.make_controller(ctx.params, structure, gains)
+    pi = ref.make_controller(ctx.params, structure, gains)  # validates the gains and sets the limits
     pp = dict(ctx.plant.params)
-    cp = dict(ctrl.params)
+    cp = dict(pi.params)
     y0 = ctx.y0
     if u_op is not None:
         u_op = np.asarray(u_op, dtype=float)
@@ -192,8 +210,10 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
         y0 = ctx.steady(u_op)[0]
     sub = dataclasses.replace(ctx, y0=y0, u0=ctx.u0 if u_op is None else u_op)
     sig = _signals(sub, structure, refs, dist or {})
+    cp = pairing_params(pi, _held(sig)) | {"u0": cp["u0"]}
     tr = simulate(
-        ctx.plant, ctrl, Scenario(duration, sig, solver=SOLVER), plant_params=pp, controller_params=cp
+        ctx.plant, _controller(cp, pi.sample_time), Scenario(duration, sig, solver=SOLVER), plant_params=pp,
+        controller_params=cp
     )
     return tr
 
