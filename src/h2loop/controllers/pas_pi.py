@@ -14,6 +14,10 @@ reference specification). Every sample ``t_n = n T_s``, from ``n = 0`` on, with 
    ``(d_n < u_n and e_n > 0)`` or ``(u_n < 0 and e_n < 0)`` (output saturation, PAS gating, current limit).
 
 A stack voltage ≤ 0 gives ``d_lim = 0`` (no drive) instead of a division by zero.
+
+Option ``derate`` (the chain of chain spec §5.6): the name of an upstream signal ``s_p`` (e.g. a buffer-pressure
+derate) that multiplies the assist level in step 4, ``d_n = max(0, min(s_n s_p clamp(u_n, 0, u_max), d_lim))``;
+without it the controller is the one above.
 """
 
 from __future__ import annotations
@@ -24,14 +28,26 @@ import equinox as eqx
 import jax.numpy as jnp
 
 from ..core.controller import AbstractController
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
 
-__all__ = ["PasPI", "PAS_PI_KEYS"]
+__all__ = ["PasPI", "PAS_PI_KEYS", "PAS_PI_PARAMETERS"]
 
-PAS_PI_KEYS = ("filter_time", "full_assist_torque", "current_limit", "nominal_ratio", "kp", "ki", "u_max",
-               "speed_reference", "back_emf_constant", "resistance", "wheel_radius", "crank_length",
-               "pedal_force")
+PAS_PI_PARAMETERS = (
+    Param("pas.filter_time", "s", path=("filter_time",)), Param("pas.full_assist_torque", "N m",
+                                                                 path=("full_assist_torque",)),
+    Param("current_limit", "A"), Param("nominal_ratio", "-"), Param("kp", "s/m"), Param("ki", "1/m"),
+    Param("u_max", "-"), Param("speed_reference", "m/s"), Param("speed_control", "-"),
+    Param("back_emf_constant", "V s/rad", key="plant.motor.back_emf_constant"),
+    Param("resistance", "Ohm", key="plant.motor.resistance"),
+    Param("wheel_radius", "m", key="plant.bike.wheel_radius"),
+    Param("crank_length", "m", key="plant.bike.crank_length"),
+    Param("pedal_force", "N", key="plant.rider.pedal_force"),
+)
+"""What the controller reads under ``controller.``: its own numbers and, by their own keys, the plant constants
+of its current limit and torque sensor (one key, one value: nothing is copied)."""
+PAS_PI_KEYS = tuple(p.where[-1] for p in PAS_PI_PARAMETERS if p.name != "speed_control")
 _POSITIVE = ("filter_time", "full_assist_torque", "back_emf_constant", "resistance", "wheel_radius")
 
 
@@ -41,33 +57,43 @@ class PasPI(AbstractController):
     Parameters
     ----------
     params : mapping
-        The numbers of :data:`PAS_PI_KEYS`: ``filter_time`` τ_f [s], ``full_assist_torque`` τ_on [N·m],
+        As bound from :data:`PAS_PI_PARAMETERS`: the numbers of :data:`PAS_PI_KEYS`, ``filter_time`` τ_f [s],
+        ``full_assist_torque`` τ_on [N·m],
         ``current_limit`` I_max [A], ``nominal_ratio`` d_0 [-], ``kp`` [s/m], ``ki`` [1/m], ``u_max`` [-],
         ``speed_reference`` v_ref [m/s], and the plant's ``back_emf_constant`` K_b [V·s/rad],
         ``resistance`` R_a [Ω], ``wheel_radius`` R_w [m], ``crank_length`` L_c [m], ``pedal_force`` F_h [N].
     sample_time : float
         T_s [s] (0.01 in the reference).
-    speed_control : bool
+    speed_control : bool, optional
         Whether the PI loop sets the demand (else ``u = d_0``); kept in ``params`` as 1.0 / 0.0 so that runs
-        with and without control can share one compiled loop (and one vmapped batch).
+        with and without control can share one compiled loop (and one vmapped batch). Default: the value of
+        ``params["speed_control"]``, else off.
     output : str
         Name of the written plant input (default ``"converter ratio"``).
+    derate : str, optional
+        Name of an upstream signal multiplying the assist level (module docstring); default none.
     """
 
     params: dict
     sample_time: float = eqx.field(static=True)
     outputs: tuple = eqx.field(static=True)
+    derate: str | None = eqx.field(static=True, default=None)
 
-    def __init__(self, params, sample_time: float = 0.01, speed_control: bool = False,
-                 output: str = "converter ratio"):
+    parameters = PAS_PI_PARAMETERS
+
+    def __init__(self, params, sample_time: float = 0.01, speed_control: bool | None = None,
+                 output: str = "converter ratio", derate: str | None = None):
+        if speed_control is None:
+            speed_control = bool(params.get("speed_control", 0.0))
         missing = [k for k in PAS_PI_KEYS if k not in params]
         if missing:
             raise ParameterError("controller", sorted(params), f"a mapping with keys {list(PAS_PI_KEYS)} "
                                  f"(missing {missing})")
         vals = {k: float(params[k]) for k in PAS_PI_KEYS}
+        keys = {q.where[-1]: q.full_key("controller") for q in PAS_PI_PARAMETERS}
         for k, v in vals.items():
             if not math.isfinite(v) or (v <= 0 if k in _POSITIVE else v < 0):
-                raise ParameterError(f"controller.{k}", v, "(0, inf)" if k in _POSITIVE else "[0, inf)")
+                raise ParameterError(keys[k], v, "(0, inf)" if k in _POSITIVE else "[0, inf)")
         if not (isinstance(sample_time, int | float) and 0 < sample_time < float("inf")):
             raise ParameterError("controller.sample_time", sample_time, "(0, inf) s")
         if not isinstance(speed_control, bool):
@@ -75,6 +101,7 @@ class PasPI(AbstractController):
         vals["speed_control"] = 1.0 if speed_control else 0.0  # a number, so one compiled loop serves both
         self.params = vals
         self.sample_time = float(sample_time)
+        self.derate = derate
         self.outputs = (Variable(output, "-", "converter voltage ratio d_n"),
                         Variable("assist level", "-", "PAS assist level s_n"),
                         Variable("speed demand", "-", "demand u_n before PAS gating and limits"))
@@ -98,7 +125,8 @@ class PasPI(AbstractController):
         omega = v / p["wheel_radius"]
         num = p["back_emf_constant"] * omega + p["resistance"] * p["current_limit"]
         d_lim = jnp.where(v_s > 0.0, num / jnp.where(v_s > 0.0, v_s, 1.0), 0.0)
-        d = jnp.maximum(0.0, jnp.minimum(s * jnp.clip(u, 0.0, p["u_max"]), d_lim))
+        gate = s if self.derate is None else s * r[self.derate]
+        d = jnp.maximum(0.0, jnp.minimum(gate * jnp.clip(u, 0.0, p["u_max"]), d_lim))
         hold = ((d < u) & (e > 0.0)) | ((u < 0.0) & (e < 0.0)) | ~on
         integ = jnp.where(hold, integ, integ + p["ki"] * ts * e)
         out = {self.outputs[0].name: d, "assist level": s, "speed demand": u}
