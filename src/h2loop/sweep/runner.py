@@ -18,6 +18,7 @@ from ..core.errors import H2loopError
 from ..core.trajectory import Trajectory
 from ..io.run import prepare
 from ..sim import batch, stack, status_message
+from .bound import all_bound, bound_chunk
 from .designs import design_key
 
 __all__ = ["run_chunk", "flatten_metrics"]
@@ -65,35 +66,14 @@ def _design_params(spec, ref, design):
 def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
     """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design."""
     ref_system, scenario = prepare(spec.base) if ref is None else ref
-    ref_schedule = (scenario.signals, scenario.initial_state)
-    ref_tree = jax.tree_util.tree_structure(_params_of(ref_system))
-    rows, valid, trees = [], [], []
-    for design in chunk:
-        row = {"key": design_key(spec.fingerprint, design), **design, "status": "ok", "message": ""}
-        try:
-            tree, own = _design_params(spec, (ref_system, scenario), design)
-            if jax.tree_util.tree_structure(tree) != ref_tree:
-                raise H2loopError("this design changes the structure of the system (not only numbers); "
-                                  "sweep it in separate sweeps")
-            # the batch shares one scenario: a design whose default schedules or initial state depend on its
-            # parameters (e.g. set-points relative to its own nominal point) cannot run in it
-            if own is not None and not eqx.tree_equal(own, ref_schedule):
-                raise H2loopError("this design changes the scenario's schedules or initial state (they depend "
-                                  "on its parameters); give them explicitly in the scenario's [signals] and "
-                                  "[initial] tables")
-        except H2loopError as e:
-            row.update(status="invalid", message=str(e))
-            rows.append(row)
-            continue
-        valid.append(len(rows))
-        trees.append(tree)
-        rows.append(row)
+    fingerprint = spec.fingerprint
+    if all_bound(ref_system, chunk):  # only bound numbers vary: stacked in one pass
+        rows, valid, trees = bound_chunk(spec, ref_system, chunk, fingerprint)
+    else:
+        rows, valid, trees = _built_chunk(spec, (ref_system, scenario), chunk, fingerprint)
     if not valid:
         return rows
-    n_pad = spec.chunk_size - len(trees)
-    trees = trees + [trees[0]] * max(n_pad, 0)
-    pp = stack([t[0] for t in trees])
-    cps = tuple(stack([t[1][i] for t in trees]) for i in range(len(ref_system.controllers)))
+    pp, cps = trees
     traj = batch(ref_system.plant, ref_system.controllers, scenario, plant_params=pp,
                  controller_params=cps if ref_system.controllers else None)
     keep = spec.keep
@@ -130,6 +110,40 @@ def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
             column = scores[1][name][j] if tj_columns is None else tj_columns[name]
             row[f"trajectory:{name}"] = np.asarray(column)[:: keep.every].tolist()
     return rows
+
+
+def _built_chunk(spec, ref, chunk, fingerprint):
+    """``(rows, valid, trees)`` of ``chunk`` design by design (a design may rebuild the system)."""
+    ref_system, scenario = ref
+    ref_schedule = (scenario.signals, scenario.initial_state)
+    ref_tree = jax.tree_util.tree_structure(_params_of(ref_system))
+    rows, valid, trees = [], [], []
+    for design in chunk:
+        row = {"key": design_key(fingerprint, design), **design, "status": "ok", "message": ""}
+        try:
+            tree, own = _design_params(spec, ref, design)
+            if jax.tree_util.tree_structure(tree) != ref_tree:
+                raise H2loopError("this design changes the structure of the system (not only numbers); "
+                                  "sweep it in separate sweeps")
+            # the batch shares one scenario: a design whose default schedules or initial state depend on its
+            # parameters (e.g. set-points relative to its own nominal point) cannot run in it
+            if own is not None and not eqx.tree_equal(own, ref_schedule):
+                raise H2loopError("this design changes the scenario's schedules or initial state (they depend "
+                                  "on its parameters); give them explicitly in the scenario's [signals] and "
+                                  "[initial] tables")
+        except H2loopError as e:
+            row.update(status="invalid", message=str(e))
+            rows.append(row)
+            continue
+        valid.append(len(rows))
+        trees.append(tree)
+        rows.append(row)
+    if not valid:
+        return rows, valid, None
+    trees = trees + [trees[0]] * max(spec.chunk_size - len(trees), 0)
+    pp = stack([t[0] for t in trees])
+    cps = tuple(stack([t[1][i] for t in trees]) for i in range(len(ref_system.controllers)))
+    return rows, valid, (pp, cps)
 
 
 def _batch_scores(system, traj, pp, keep_columns, block: int = 16):
