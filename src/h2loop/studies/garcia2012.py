@@ -46,11 +46,12 @@ OPS = {
 }
 
 
-def _each(fn, structures) -> dict:
-    """``{s: fn(s)}`` for the structures, two at a time on two threads (JAX releases the GIL while compiled
-    code runs; the structures are independent, so the numbers do not depend on the order)."""
+def _each(fn, items) -> dict:
+    """``{s: fn(s)}`` for the items (structures, inputs, operating points), two at a time on two threads (JAX
+    releases the GIL while compiled code runs; the runs are independent, so the numbers do not depend on the
+    order). Items in order: the dict's order is the items'."""
     with ThreadPoolExecutor(max_workers=2) as pool:
-        return dict(zip(structures, pool.map(fn, structures), strict=True))
+        return dict(zip(items, pool.map(fn, items), strict=True))
 
 
 def _scenario(s, quick):
@@ -121,11 +122,8 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     k = int(np.argmax(frac >= 0.02))
     res["t2"] = float(t[k - 1] + (0.02 - frac[k - 1]) * (t[k] - t[k - 1]) / (frac[k] - frac[k - 1]))
     used = {"F_E", "F_W"} if quick else {n for s in ref.STRUCTURES for n in ref.STRUCTURES[s]}
-    steps = {}
-    for name in sorted(used):
-        rel = 0.01
-        t, a, b = runs.open_loop_step(ctx, name, rel, dur_ol)
-        steps[name] = (t, a, b, rel)
+    # the 1 % steps on two threads: they reuse the loop the 10 % step above compiled
+    steps = _each(lambda n: (*runs.open_loop_step(ctx, n, 0.01, dur_ol), 0.01), sorted(used))
     tuned, res["tuning"] = {}, {}
     todo = (1,) if quick else tuple(ref.STRUCTURES)
     for s in todo:
@@ -182,12 +180,15 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     say("structure 1 from OP1-OP4")
     sc = _scenario(1, quick)
     op_runs, res["ops"] = {"nominal": traj[1]["Table 3"]}, {}
-    for label, name in list(OPS.items())[:1] if quick else OPS.items():
+
+    def from_op(label):  # structure 1's compiled loop (same length) serves all four, two at a time
         u_op = ctx.u0.copy()
-        u_op[runs.INPUT_NAMES.index(name)] *= 1.10
+        u_op[runs.INPUT_NAMES.index(OPS[label])] *= 1.10
         tr = runs.closed_loop(ctx, 1, ref.gains(ps, 1), sc["duration"], _refs(sc), u_op=u_op)
-        op_runs[label] = tr
-        res["ops"][label] = _setpoint_metrics(ctx, tr, 1, sc, y0=ctx.steady(u_op)[0], u_nom=u_op)
+        return tr, _setpoint_metrics(ctx, tr, 1, sc, y0=ctx.steady(u_op)[0], u_nom=u_op)
+
+    for label, (tr, metrics) in _each(from_op, list(OPS)[:1] if quick else list(OPS)).items():
+        op_runs[label], res["ops"][label] = tr, metrics
     res["ops"]["nominal"] = res["closed"][1]["Table 3"]
 
     say("figures, comparison, report")
