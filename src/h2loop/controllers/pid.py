@@ -24,7 +24,9 @@ Anti-windup:
 from __future__ import annotations
 
 import equinox as eqx
+import jax
 import jax.numpy as jnp
+import numpy as np
 
 from ..core.controller import AbstractController, read
 from ..core.errors import ParameterError
@@ -109,7 +111,8 @@ class PID(AbstractController):
             raise ParameterError("tf", tf, "[0, inf) s")
         if not u_min < u_max:
             raise ParameterError("u_min", u_min, f"below u_max = {u_max}")
-        self.params = {k: jnp.asarray(float(v)) for k, v in dict(
+        # device_put, not jnp.asarray: the latter compiles a program per new shape (~25 ms each at start-up)
+        self.params = {k: jax.device_put(np.float64(v)) for k, v in dict(
             kp=kp, ki=ki, kd=kd, tf=tf, u0=u0, u_min=u_min, u_max=u_max, tt=tt).items()}
         self.sample_time = float(sample_time)
         self.outputs = (output if isinstance(output, Variable) else Variable(output),)

@@ -7,7 +7,7 @@ simulated with it.
 from __future__ import annotations
 
 import equinox as eqx
-import jax.numpy as jnp
+import jax
 import numpy as np
 
 from ..core.errors import ParameterError
@@ -55,7 +55,8 @@ class LinearPlant(AbstractPlant):
         for name, M in (("A", A), ("B", B), ("C", C), ("D", D)):
             if not np.all(np.isfinite(M)):
                 raise ParameterError(name, M.tolist(), "finite numbers")
-        self.params = {"A": jnp.asarray(A), "B": jnp.asarray(B), "C": jnp.asarray(C), "D": jnp.asarray(D)}
+        # device_put, not jnp.asarray: the latter compiles a program per new shape (~25 ms each at start-up)
+        self.params = {"A": jax.device_put(A), "B": jax.device_put(B), "C": jax.device_put(C), "D": jax.device_put(D)}
         self.states = _names(states, "x", n)
         self.inputs = _names(inputs, "u", m)
         self.outputs = _names(outputs, "y", C.shape[0])
