@@ -15,7 +15,6 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..core.declare import _number
 from ..core.errors import H2loopError
 from ..sim import stack
 from .designs import design_key
@@ -40,7 +39,7 @@ def bound_chunk(spec, system, chunk: list[dict], fingerprint: str):
     for design in chunk:
         row = {"key": design_key(fingerprint, design), **design, "status": "ok", "message": ""}
         try:  # the checks of ParameterSet.with_overrides: key, type, range
-            values.append({k: _number(params.parameter(k).check(v, k)) for k, v in design.items()})
+            values.append({k: params.parameter(k).check(v, k) for k, v in design.items()})
         except H2loopError as e:
             row.update(status="invalid", message=str(e))
             rows.append(row)
@@ -53,6 +52,6 @@ def bound_chunk(spec, system, chunk: list[dict], fingerprint: str):
     n = len(values)
     one = stack([system.trees])  # the reference numbers as a batch of one (dtypes as sim.stack gives them)
     trees = jax.tree_util.tree_map(lambda a: np.broadcast_to(np.asarray(a), (n, *a.shape[1:])), one)
-    cols = {k: np.asarray([v[k] for v in values], dtype=float) for k in values[0]}
+    cols = {k: np.asarray([v[k] for v in values], dtype=float) for k in values[0]}  # bools as 0/1, as bound
     trees = jax.tree_util.tree_map(jnp.asarray, system.binding.apply(trees, cols))
     return rows, valid, (trees[0], tuple(trees[1:]))
