@@ -42,7 +42,7 @@ def test_initial_steady_state_matches_spec_reference():
 def ride():
     system = systems.build(PS)
     sc = Scenario(6.0, signals=dict(system.signals), initial_state=dict(system.initial_state),
-                  solver=SolverOptions("rk4", 1e-3), log_interval=1.0)
+                  solver=SolverOptions("cosim"), log_interval=1.0)
     return system.postprocess(simulate(system.plant, system.controllers, sc))
 
 

@@ -6,7 +6,8 @@ At every tick ``t_k = k T`` (T = 1 s), from the instantaneous measurements (refo
 2. purge: ``F_I = (CO + CO2 + CH4 + EtOH + AcH)_meas + (1 − y_O2) F_air``;
    ``u_ratio = F_I / [(1 − x_ref)(1 − x_H2O) C_v (p_B − p_amb)]`` (1 if ``p_B − p_amb ≤ 1e-9``),
    ``u_rel = clamp((p_B − p_rel)/Δp_rel, 0, 1)``, ``u_p = min(max(u_ratio, u_rel), 1)``;
-3. outer PI on buffer pressure: ``F_H2,ref = clamp(F_H2,0 + K_p,B (p_set − p_B) + I_B, lo, hi)``;
+3. outer PI on buffer pressure: ``F_H2,ref = clamp(F_H2,0 + K_p,B (p_set − p_B) + I_B, lo, hi)``, both gains
+   scaled by ``V / V_gain`` (the volume they are tuned for, ``controller.buffer.gain_volume``);
 4. loop 1 (F_E → F_H2): ``F_E = clamp(F_E,ff + K_p1 (F_H2,ref − F_H2) + I_1)``, ``F_E,ff = F_H2,ref / Y_0``;
 5. loop 2 (F_W → CO/H2): ``F_W = clamp(F_W,ff + K_p2 (r_CO F_H2 − F_CO) + I_2)``, ``F_W,ff = F_E,ff F_W,0/F_E,0``;
 
@@ -36,6 +37,7 @@ SUPERVISOR_PARAMETERS = (
     Param("y_o2", "-", key="plant.prox.air_oxygen_fraction"),
     Param("c_v", "mol/(s bar)", key="plant.buffer.valve_coefficient"),
     Param("p_amb", "bar", key="plant.buffer.ambient_pressure"),
+    Param("volume", "m^3", key="plant.buffer.volume"), Param("buffer.gain_volume", "m^3", path=("v_ref",)),
 )
 """The numbers the supervisor reads under ``controller.`` (and three plant constants by their own keys)."""
 
@@ -99,7 +101,9 @@ class ChainSupervisor(AbstractController):
         u_ratio = jnp.where(open_dp, inert / den, 1.0)
         u_rel = jnp.clip((p_b - p["p_rel"]) / p["dp_rel"], 0.0, 1.0)
         purge = jnp.minimum(jnp.maximum(u_ratio, u_rel), 1.0)
-        ref, s_outer = self.outer.step(t, y, {"pressure setpoint": p["p_set"]}, state[0], p["outer"])
+        scale = p["volume"] / p["v_ref"]  # the outer gains scale with the buffer volume (spec §5)
+        outer_p = {**p["outer"], "kp": p["outer"]["kp"] * scale, "ki": p["outer"]["ki"] * scale}
+        ref, s_outer = self.outer.step(t, y, {"pressure setpoint": p["p_set"]}, state[0], outer_p)
         h2_ref = ref["H2 setpoint"]
         u0 = p["inner"]["u0"]
         e_ff = h2_ref * (u0[0] / p["outer"]["u0"][0])  # F_H2,ref / Y_0, Y_0 = F_H2,0 / F_E,0

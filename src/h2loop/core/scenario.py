@@ -15,9 +15,11 @@ from .signal import AbstractSignal, Constant
 
 __all__ = ["Scenario", "SolverOptions", "SOLVERS"]
 
-SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock")
+SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock", "cosim")
 """Solver names: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff); adaptive
-linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured)."""
+linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured); the
+plant's own co-simulation tick scheme (a plant with ``tick_advance``, e.g. the ethanol chain, whose components
+advance each with their own steps between ticks)."""
 
 
 @dataclasses.dataclass(frozen=True)

@@ -33,7 +33,9 @@ STATUS_MESSAGES = {
 }
 
 
-def _advance(plant, plan: Plan):
+def _advance(plant, plan: Plan, signals):
+    if plan.method == "cosim":  # the plant's own tick scheme, sampling the scenario's signals at its own rates
+        return plant.tick_advance(signals, plan.batched)
     main = (plan.method, plan.steps_per_tick, plan.rtol, plan.atol, plan.max_steps)
     if plan.groups:  # multirate: each group of components with its own solver (see .multirate)
         from .multirate import multirate_advance
@@ -66,7 +68,7 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
 
 
 def _run(plant, controllers, signals, pp, cps, plan: Plan):
-    advance = _advance(plant, plan)
+    advance = _advance(plant, plan, signals)
     tick = plan.tick
     state_names = [v.name for v in plant.states]
     output_names = [v.name for v in plant.outputs]

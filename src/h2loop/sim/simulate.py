@@ -13,7 +13,7 @@ import numpy as np
 
 from ..core.compiler import ENGINE_COMPILER_OPTIONS
 from ..core.controller import AbstractController
-from ..core.errors import H2loopError, SimulationError
+from ..core.errors import H2loopError, ParameterError, SimulationError
 from ..core.plant import AbstractPlant
 from ..core.scenario import Scenario
 from ..core.trajectory import Trajectory
@@ -61,6 +61,10 @@ def _prepare(plant, controller, scenario, plant_params, controller_params):
     if not isinstance(scenario, Scenario):
         raise H2loopError(f"scenario must be a Scenario, not {type(scenario).__name__}")
     ctrls = _controllers(controller)
+    if (scenario.solver.method == "cosim") != hasattr(plant, "tick_advance"):
+        want = "a plant with its own tick scheme" if scenario.solver.method == "cosim" else '"cosim"'
+        raise ParameterError("simulation.solver", scenario.solver.method,
+                             f"{want} ({type(plant).__name__})")
     plan = make_plan(plant, ctrls, scenario)
     check_signals(plan, scenario)
     if plant_params is not None:

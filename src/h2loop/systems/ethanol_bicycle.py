@@ -21,7 +21,7 @@ from ..controllers.chain_supervisor import ChainSupervisor
 from ..controllers.decentralized import DecentralizedPI, Loop
 from ..controllers.pas_pi import PasPI
 from ..core.composite import connect
-from ..core.declare import bind, make
+from ..core.declare import Binding, bind, make
 from ..core.signal import Constant, Steps
 from ..core.variable import Variable
 from ..models.buffer import Buffer
@@ -32,13 +32,15 @@ from ..models.ebike import NAMES as EBIKE_NAMES
 from ..models.prox import Prox
 from ..models.reformer_bundle import ReformerBundle
 from ..models.stack import PemStack
-from ..models.streams import SPECIES
+from ..models.streams import INERT, SPECIES
 from ..models.totaliser import ShaftMeter, Totaliser
 from .base import System
 from .ethanol_bicycle_init import steady_chain, tube
 from .ethanol_bicycle_report import OVERVIEW, summarize, with_columns
+from .ethanol_bicycle_ticks import ChainTicks
 
-__all__ = ["build", "plant", "controllers", "staircase", "NAMES", "LOGGED"]
+__all__ = ["build", "plant", "ticks", "controllers", "signals", "initial_buffer", "binding", "staircase", "NAMES",
+           "LOGGED"]
 
 NAMES = {**EBIKE_NAMES, "feed.ethanol feed": "ethanol feed", "feed.water feed": "water feed",
          "feed.ethanol used": "ethanol used", "feed.water used": "water used",
@@ -116,14 +118,52 @@ def staircase(periods: int = 30, period: float = 120.0) -> Steps:
     return Steps(times, np.tile([0.0, 0.017, 0.026], periods))
 
 
-def build(params) -> System:
-    """The chain at its §6 steady state, both controllers, the staircase route and the nominal furnaces."""
-    steady = steady_chain(params)
-    chain = plant(params, steady)
-    held = [f"buffer.{s} inventory" for s in SPECIES]
-    initial = {NAMES.get(k, k): float(n) for k, n in zip(held, steady["buffer"], strict=True)}
-    signals = {"grade": staircase()} | {
+def signals(params) -> dict:
+    """The default schedules: the staircase route and the nominal furnace and feed temperatures."""
+    return {"grade": staircase()} | {
         f"reformer.{n}": Constant(float(params[f"plant.reformer.nominal.{n}"])) for n in ("T_in", "T_F1", "T_F2",
                                                                                           "T_F3")}
-    return System(chain, controllers(params, steady), signals, initial_state=initial, overview=OVERVIEW,
-                  summarize=summarize, postprocess=lambda traj: with_columns(traj, chain, params))
+
+
+def initial_buffer(steady) -> dict:
+    """The §6 buffer moles as initial states of the connected chain (for the single-solver :func:`plant`)."""
+    held = [f"buffer.{s} inventory" for s in SPECIES]
+    return {NAMES.get(k, k): float(n) for k, n in zip(held, steady["buffer"], strict=True)}
+
+
+def ticks(params, steady=None, speed=None) -> ChainTicks:
+    """The chain advanced by the tick scheme of spec §7 (:class:`.ethanol_bicycle_ticks.ChainTicks`)."""
+    steady = steady_chain(params) if steady is None else steady
+    f_x = steady["prox outlet"]
+    inert = np.array([f_x[i] for i in INERT]) / sum(f_x[i] for i in INERT)
+    speed = controllers(params, steady)[1] if speed is None else speed
+    init = {"p_set": params["controller.buffer.pressure_setpoint"], "x_ref": params["controller.purge.h2_fraction"]}
+    steps = {k: params[f"plant.chain.{k}"] for k in ("coupling_tick", "reformer_step", "buffer_step", "step")}
+    return ChainTicks(plant(params, steady), speed, inert, init, **steps)
+
+
+def binding() -> Binding:
+    """Keys applied to a built chain without rebuilding it: the buffer and the pressure set-point.
+
+    Every other key changes the initial steady state (reformer, PrOx, purge, stack demand) or a controller's
+    array of loop gains, so a design of it rebuilds the system.
+    """
+    sup = [p for p in ChainSupervisor.parameters if p.full_key("controller") in _BOUND]
+    targets = Binding.of([(0, ("chain", "buffer"), "plant.buffer", Buffer.parameters), (1, (), "controller", sup)])
+    extra = {"controller.buffer.pressure_setpoint": ((0, ("init", "p_set")),)}
+    out = {k: v for k, v in targets.targets.items() if k in _BOUND}
+    for k, v in extra.items():
+        out[k] = out.get(k, ()) + v
+    return Binding(out)
+
+
+_BOUND = ("plant.buffer.volume", "plant.buffer.valve_coefficient", "controller.buffer.pressure_setpoint")
+
+
+def build(params) -> System:
+    """The chain at its §6 steady state under the tick scheme (solver ``"cosim"``), the supervisor, the staircase."""
+    steady = steady_chain(params)
+    plant_ = ticks(params, steady)
+    sup = controllers(params, steady)[0]
+    return System(plant_, (sup,), signals(params), overview=OVERVIEW, summarize=summarize,
+                  postprocess=lambda traj: with_columns(traj, plant_.chain, params), binding=binding())
