@@ -1,4 +1,4 @@
-"""The ``h2loop`` command: run, params, reproduce, demo.
+"""The ``h2loop`` command: run, params, reproduce, study, demo.
 
 User mistakes (bad files, keys, values) print one line ``h2loop: error: ...`` and exit with status 2, with no
 traceback and nothing written to ``--out``.
@@ -40,10 +40,18 @@ def _parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("reproduce", help="reproduce a seed study", description="Reproduce a study's tables "
                         "and figures next to the published numbers (comparison.csv, report.md, figures).")
-    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012 or all")
+    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, ethanol_bicycle or all")
     rp.add_argument("--out", required=True, help="output folder")
     rp.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     rp.set_defaults(func=_cmd_reproduce)
+
+    st = sub.add_parser("study", help="run one of h2loop's studies (e.g. ethanol_bicycle)",
+                        description="Run a study into --out/<study>: summary, comparison.csv, report.md, figures "
+                        "(the same studies as reproduce; ethanol_bicycle is the whole ethanol-to-wheel chain).")
+    st.add_argument("study", help="ethanol_bicycle, hung2020, maghfiroh2020 or garcia2012")
+    st.add_argument("--out", required=True, help="output folder")
+    st.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
+    st.set_defaults(func=_cmd_reproduce)
 
     sw = sub.add_parser("sweep", help="run a design sweep (or: sweep summary DIR, sweep plot DIR)",
                         description="Run every design of a sweep file as chunked, vmapped simulations; results "

@@ -1,4 +1,4 @@
-"""Each seed paper as code: its scenarios, the comparison with the published numbers, its report.
+"""Each seed paper as code, and h2loop's own studies (the ethanol chain): scenarios, comparison, report.
 
 A study module defines ``reproduce(out_dir, quick=False, progress=None) -> dict`` writing
 ``out_dir/<study>/comparison.csv``, ``report.md`` and the figures, and returning a summary (the rows, the
@@ -15,6 +15,7 @@ STUDIES = {
     "hung2020": "h2loop.studies.hung2020",
     "maghfiroh2020": "h2loop.studies.maghfiroh2020",
     "garcia2012": "h2loop.studies.garcia2012",
+    "ethanol_bicycle": "h2loop.studies.ethanol_bicycle",
 }
 
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 from jax.flatten_util import ravel_pytree
 
 from ..core.composite import connect
@@ -77,6 +78,7 @@ class ChainTicks(AbstractPlant):
     steps: tuple = eqx.field(static=True)
     _unravel: object = eqx.field(static=True)
     _n_chain: int = eqx.field(static=True)
+    _outlet: tuple = eqx.field(static=True)
 
     def __init__(self, chain, speed, inert_fractions, init, coupling_tick=1.0, reformer_step=0.05,
                  buffer_step=0.1, step=1e-3):
@@ -87,6 +89,7 @@ class ChainTicks(AbstractPlant):
         self.chain, self.speed = chain, speed
         flat, self._unravel = ravel_pytree(speed.init(speed.params))
         self._n_chain = len(chain.states)
+        self._outlet = _outlet_index(comps["reformer"])
         self.states = tuple(chain.states) + (Variable("converter ratio", "-", "held speed-controller command"),) + \
             tuple(Variable(f"speed controller state {i}", "-") for i in range(flat.shape[0]))
         self.inputs = tuple(v for v in chain.inputs if v.name != "converter ratio") + (
@@ -192,8 +195,11 @@ class ChainTicks(AbstractPlant):
                                                                   ("T_in", "T_F1", "T_F2", "T_F3")])
         a, b = self._slice("reformer")
 
-        def out(xr):
-            return bundle.outlet(xr, pr)[:8]
+        idx = jnp.asarray([max(i, 0) for i in self._outlet])
+        live = jnp.asarray([float(i >= 0) for i in self._outlet])
+
+        def out(xr):  # σ × the outlet node, gathered (bundle.outlet without unpacking every stage)
+            return pr["scale"] * live * xr[idx]
 
         def body(i, c):
             xr, acc = c
@@ -266,6 +272,15 @@ class ChainTicks(AbstractPlant):
             return buf.constrain(xb + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), pb)
 
         return x.at[a:b].set(jax.lax.fori_loop(0, m, body, x[a:b]))
+
+
+def _outlet_index(bundle) -> tuple:
+    """State index of each chain species at the reformer outlet (−1: not a state, zero), from the tube layout."""
+    from ..models.reformer_bundle import OUTLET_ORDER
+
+    n = len(bundle.states)
+    X = np.asarray(bundle.tube.stage_arrays(jnp.arange(1.0, n + 1.0)))[2, -1]
+    return tuple(-1 if i is None else int(X[i]) - 1 for i in OUTLET_ORDER)
 
 
 def _bike_connections(chain):
