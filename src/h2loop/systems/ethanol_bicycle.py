@@ -137,7 +137,8 @@ def ticks(params, steady=None, speed=None) -> ChainTicks:
     f_x = steady["prox outlet"]
     inert = np.array([f_x[i] for i in INERT]) / sum(f_x[i] for i in INERT)
     speed = controllers(params, steady)[1] if speed is None else speed
-    init = {"p_set": params["controller.buffer.pressure_setpoint"], "x_ref": params["controller.purge.h2_fraction"]}
+    init = {"p_set": params["controller.buffer.pressure_setpoint"], "x_ref": params["controller.purge.h2_fraction"],
+            "derate": params["controller.pas.derate_pressures"]}
     steps = {k: params[f"plant.chain.{k}"] for k in ("coupling_tick", "reformer_step", "buffer_step", "step")}
     return ChainTicks(plant(params, steady), speed, inert, init, **steps)
 
@@ -150,7 +151,7 @@ def binding() -> Binding:
     """
     sup = [p for p in ChainSupervisor.parameters if p.full_key("controller") in _BOUND]
     targets = Binding.of([(0, ("chain", "buffer"), "plant.buffer", Buffer.parameters), (1, (), "controller", sup)])
-    extra = {"controller.buffer.pressure_setpoint": ((0, ("init", "p_set")),)}
+    extra = {"controller.buffer.pressure_setpoint": ((0, ("init", "p_set")),)}  # the initial buffer reads it too
     out = {k: v for k, v in targets.targets.items() if k in _BOUND}
     for k, v in extra.items():
         out[k] = out.get(k, ()) + v

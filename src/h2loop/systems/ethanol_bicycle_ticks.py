@@ -9,7 +9,8 @@ for the coupling-error check). In each sub-tick ``[t_j, t_j + Δt_c)``:
 2. condenser K at p_B(t_j), PrOx X with F_air: the means F̄_X and H̄_ox;
 3. bicycle (stack on reformate, converter, motor, bicycle, wheel meter): Δt_c / T_s samples of the speed
    controller (period T_s = 10 ms, grade sampled at every t_n = n T_s), each followed by T_s / h RK4 steps, with
-   (P_H2, x_CO p_B) of the buffer at t_j; W_st = Δn_H2 / Δt_c + k j_n A / 2F (the crossover);
+   (P_H2, x_CO p_B) and the assist derate s_p of the buffer at t_j; W_st = Δn_H2 / Δt_c + k j_n A / 2F (the
+   crossover);
 4. buffer B: RK4 with step h_B (≤ Δt_c) under F̄_X, W_st and u_p, clipped to saturation after each step.
 
 The totalisers (feeds, outlet, condensate, PrOx, purge, H2 consumed) advance by the same means, so the
@@ -58,12 +59,13 @@ class ChainTicks(AbstractPlant):
     chain : Composite
         The connected chain (:func:`h2loop.systems.ethanol_bicycle.plant`).
     speed : AbstractController
-        The bicycle's speed controller (PAS/PI or fuzzy-PID), writing ``converter ratio`` and reading
-        ``PAS derate``.
+        The bicycle's speed controller (PAS/PI or fuzzy-PID), writing ``converter ratio`` and reading the
+        derate ``PAS derate``.
     inert_fractions : array (6,)
         F_i / F_I of the initial PrOx outlet (the initial buffer's inert proportions, spec §6).
     init : mapping
-        ``p_set`` [bar] and ``x_ref`` [-] of the initial buffer.
+        ``p_set`` [bar] and ``x_ref`` [-] of the initial buffer; ``derate`` (p_min, p_low) [bar] of the assist
+        derate ``s_p = clamp((p_B − p_min)/(p_low − p_min), 0, 1)``, from p_B at each coupling tick.
     coupling_tick, reformer_step, buffer_step, step : float
         Δt_c, h_R, h_B, h [s] (spec §7: 1, 0.05, 0.1, 0.001).
     """
@@ -92,8 +94,7 @@ class ChainTicks(AbstractPlant):
         self._outlet = _outlet_index(comps["reformer"])
         self.states = tuple(chain.states) + (Variable("converter ratio", "-", "held speed-controller command"),) + \
             tuple(Variable(f"speed controller state {i}", "-") for i in range(flat.shape[0]))
-        self.inputs = tuple(v for v in chain.inputs if v.name != "converter ratio") + (
-            Variable("PAS derate", "-", "assist derate s_p of the supervisor"),)
+        self.inputs = tuple(v for v in chain.inputs if v.name != "converter ratio")
         by_name = {v.name: v for v in chain.outputs}
         self.outputs = tuple(by_name[n] for n in MEASURED)
         ts = float(speed.sample_time)
@@ -104,7 +105,8 @@ class ChainTicks(AbstractPlant):
                       "speed-controller period"), _ratio(ts, float(step), "controller period / bicycle step"), ts)
         self.params = {"chain": chain.params, "speed": speed.params,
                        "init": {"p_set": jnp.asarray(float(init["p_set"])), "x_ref": jnp.asarray(float(init["x_ref"])),
-                                "inert": jnp.asarray(inert_fractions, dtype=float)}}
+                                "inert": jnp.asarray(inert_fractions, dtype=float),
+                                "derate": jnp.asarray(init["derate"], dtype=float)}}
 
     # -- layout -------------------------------------------------------------------------------------------
     def _slice(self, name):
@@ -231,6 +233,8 @@ class ChainTicks(AbstractPlant):
         snames = [v.name for v in bs.states]
         onames = [v.name for v in bs.outputs]
         k0 = jnp.round(t0 / ts)
+        p_min, p_low = p["init"]["derate"][0], p["init"]["derate"][1]
+        s_p = jnp.clip((q["p"] - p_min) / (p_low - p_min), 0.0, 1.0)  # spec §5.6, from p_B at the coupling tick
 
         def inputs(d, grade):
             vals = {**ext, "grade": grade, "converter ratio": d}
@@ -242,7 +246,7 @@ class ChainTicks(AbstractPlant):
             grade = signals["grade"](t) if "grade" in signals else uu["grade"]
             y = dict(zip(snames, xb, strict=True))
             y.update(zip(onames, bs.g(t, xb, inputs(d, grade), pb), strict=True))
-            out, cs = self.speed.step(t, y, {"PAS derate": uu["PAS derate"]}, self._unravel(cs), p["speed"])
+            out, cs = self.speed.step(t, y, {"PAS derate": s_p}, self._unravel(cs), p["speed"])
             d = jnp.asarray(out["converter ratio"], dtype=float)
             xb, _ = bike_advance(t, ts, xb, inputs(d, grade), pb)
             return xb, d, ravel_pytree(cs)[0]
