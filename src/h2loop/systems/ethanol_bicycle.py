@@ -19,6 +19,7 @@ import numpy as np
 
 from ..controllers.chain_supervisor import ChainSupervisor
 from ..controllers.decentralized import DecentralizedPI, Loop
+from ..controllers.pas_fuzzy import PasFuzzyPID
 from ..controllers.pas_pi import PasPI
 from ..core.composite import connect
 from ..core.declare import Binding, bind, make
@@ -88,7 +89,9 @@ def plant(params, steady=None, logged=LOGGED):
 
 
 def controllers(params, steady=None) -> tuple:
-    """``(ChainSupervisor, PasPI)`` of the chain, bumpless at ``steady`` (default :func:`steady_chain`)."""
+    """``(ChainSupervisor, speed loop)`` of the chain, bumpless at ``steady`` (default :func:`steady_chain`); the
+    speed loop is :class:`PasPI`, or seed 001's fuzzy-PID (:class:`PasFuzzyPID`) with ``controller.speed_loop =
+    "fuzzy"``."""
     steady = steady_chain(params) if steady is None else steady
     sigma = params["plant.reformer.scale"]
     f_e0, f_w0 = sigma * steady["tube inputs"][0], sigma * steady["tube inputs"][1]
@@ -108,7 +111,8 @@ def controllers(params, steady=None) -> tuple:
     ], params["controller.chain_sample_time"])
     sup = ChainSupervisor(bind(ChainSupervisor.parameters, params, "controller"), outer, inner,
                           {"air": steady["air"], "purge": 1.0}, params["controller.chain_sample_time"])
-    pas = make(PasPI, params, "controller", sample_time=params["controller.sample_time"], derate="PAS derate")
+    loop = PasFuzzyPID if params["controller.speed_loop"] == "fuzzy" else PasPI
+    pas = make(loop, params, "controller", sample_time=params["controller.sample_time"], derate="PAS derate")
     return sup, pas
 
 

@@ -87,7 +87,9 @@ class ChainTicks(AbstractPlant):
         comps = chain.components
         wiring = [c for c in _bike_connections(chain)]
         names = {k: v for k, v in dict(chain.names).items() if k.split(".")[0] in BIKE_PARTS}
-        self.bike = connect({n: comps[n] for n in BIKE_PARTS}, wiring, names=names, logged=("stack voltage",))
+        logged = ("stack voltage", getattr(speed, "power", "stack voltage"))  # what the speed loop measures
+        self.bike = connect({n: comps[n] for n in BIKE_PARTS}, wiring, names=names,
+                            logged=tuple(dict.fromkeys(logged)))
         self.chain, self.speed = chain, speed
         flat, self._unravel = ravel_pytree(speed.init(speed.params))
         self._n_chain = len(chain.states)
