@@ -34,6 +34,7 @@ from ..core.variable import Variable
 from ..models.buffer import saturated_moles
 from ..models.prox import prox_outlet
 from ..models.streams import H2, H2O, INERT
+from ..sim.hoist import split
 from ..sim.rk4 import rk4_advance
 
 __all__ = ["ChainTicks", "BIKE_PARTS"]
@@ -205,16 +206,23 @@ class ChainTicks(AbstractPlant):
         def out(xr):  # σ × the outlet node, gathered (bundle.outlet without unpacking every stage)
             return pr["scale"] * live * xr[idx]
 
-        def body(i, c):
-            xr, acc = c
+        # what depends only on the parameters and the held feeds is evaluated once per tick (sim.hoist)
+        pre, post = split(lambda inv, var: bundle.f(var[0], var[1], inv[1], inv[0]), (pr, ur), (t0, x[a:b]))
+        c = pre((pr, ur))
+
+        def f(t, xr):
+            return post(c, (t, xr))
+
+        def body(i, cr):
+            xr, acc = cr
             t = t0 + i * h
-            k1 = bundle.f(t, xr, ur, pr)
+            k1 = f(t, xr)
             x2 = xr + 0.5 * h * k1
-            k2 = bundle.f(t + 0.5 * h, x2, ur, pr)
+            k2 = f(t + 0.5 * h, x2)
             x3 = xr + 0.5 * h * k2
-            k3 = bundle.f(t + 0.5 * h, x3, ur, pr)
+            k3 = f(t + 0.5 * h, x3)
             x4 = xr + h * k3
-            k4 = bundle.f(t + h, x4, ur, pr)
+            k4 = f(t + h, x4)
             acc = acc + (h / 6.0) * (out(xr) + 2.0 * out(x2) + 2.0 * out(x3) + out(x4))
             return bundle.constrain(xr + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), pr), acc
 
