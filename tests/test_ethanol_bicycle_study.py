@@ -81,10 +81,14 @@ def test_reference_rows(result):
     assert np.isnan(float(rows[pub["stair_ethanol"]["quantity"]]["rel_error"] or "nan"))  # not run in quick mode
 
 
-def test_report_page_section(result):
-    """The report page shows the study beside the papers: its section, comparison table and three figures."""
+def test_report_page_section(result, tmp_path):
+    """The report page shows the study beside the papers: its section, comparison table and figures, decoded by
+    headless chromium; no raw Markdown, nan or -0.0 %, and only documents of the repository cited."""
     from h2loop.studies.index import write_index
+    from page_check import assert_readable, probe
 
-    page = write_index(result["dir"].parent, {"ethanol_bicycle": result}).read_text()
+    index = write_index(result["dir"].parent, {"ethanol_bicycle": result})
+    page = index.read_text()
     assert '<section id="ethanol_bicycle">' in page and '<table class="comparison">' in page
     assert page.count("data:image/png;base64,") >= len(study.declared_figures(quick=True))
+    assert_readable(probe(index, tmp_path), study.declared_figures(quick=True))

@@ -1,10 +1,10 @@
 """The ethanol-to-wheel chain as a study: ethanol → reformer → condenser → PrOx → buffer → PEM stack → bicycle.
 
 ``reproduce(out_dir)`` (``h2loop study ethanol_bicycle --out DIR``) runs parameter set ``ethanol_bicycle``
-(chain reference specification) under its tick scheme (solver ``"cosim"``):
+(docs/models/chain.md) under its tick scheme (solver ``"cosim"``):
 
-- the 1 h staircase ride (spec §9) and the flat ride: ethanol per km, system and wheel efficiency, the balances
-  of spec §8 (downstream atoms, the H2 ledger, the across-reformer residual R_e);
+- the 1 h staircase ride and the flat ride: ethanol per km, system and wheel efficiency, the balances
+  (downstream atoms, the H2 ledger, the across-reformer residual R_e);
 - the pure-hydrogen bicycle (hung2020) on the same route and speed loop: distance, stack energy, hydrogen, and
   the cost of a ride (warm wall time) against the chain's;
 - the reformer tunings Table 3 (García et al. 2012), SIMC (the set) and optimised (SIMC refined by Nelder-Mead
@@ -12,9 +12,10 @@
 - the buffer sweep, volume × pressure set-point × tuning, through ``h2loop sweep`` (sweep files in the study's
   folder): the smallest buffer that never starves the stack and the worst anode CO.
 
-It writes ``out_dir/ethanol_bicycle/``: ``summary.json``, ``comparison.csv`` (against the spec's reference
-values, ``studies/data/ethanol_bicycle_published.toml``), the figures, ``report.md`` and the sweeps. ``quick``
-runs a 240 s ride, 5 optimisation rides of 240 s and a 130 s sweep of 12 designs (no flat ride).
+It writes ``out_dir/ethanol_bicycle/``: ``summary.json``, ``comparison.csv`` (against the reference values of
+docs/studies/ethanol_bicycle.md §2, kept in ``studies/data/ethanol_bicycle_published.toml``), the figures,
+``report.md`` and the sweeps. ``quick`` runs a 240 s ride, 5 optimisation rides of 240 s and a 130 s sweep of
+12 designs (no flat ride).
 """
 
 from __future__ import annotations
@@ -95,7 +96,7 @@ def reproduce(out_dir, quick: bool = False, progress=None) -> dict:
              figs.fig_co(c, ps["plant.stack.co_tolerance"], d / "chain_co.png"),
              figs.fig_buffer_map(runs["sweep"], d / "chain_buffer_map.png")]
     report = write_text(d / "report.md", report_text(TITLE, runs, summary, rows, setup, quick))
-    settings = {"parameter set": ps.name, "solver": "cosim (spec §7: 1 s tick, reformer 50 ms, bicycle 1 ms, "
+    settings = {"parameter set": ps.name, "solver": "cosim (1 s tick, reformer 50 ms, bicycle 1 ms, "
                 "buffer 0.1 s)", "duration [s]": setup.duration, "mode": "quick" if quick else "full"}
     return {"title": TITLE, "rows": rows, "figures": paths, "comparison": comp, "report": report,
             "captions": {p.name: figs.FIGURES[p.name] for p in paths}, "quick": quick, "settings": settings,

@@ -1,4 +1,4 @@
-"""The chain study's comparison with the spec's reference values and its report text."""
+"""The chain study's comparison with the reference values and its report text."""
 
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ def _cumulative(prefix, m) -> dict:
 
 
 def comparison_rows(runs, pub, setup) -> list[Row]:
-    """One row per reference value of the spec (reproduced ``None`` where the reduced run has no such number)."""
+    """One row per reference value (reproduced ``None`` where the reduced run has no such number)."""
     vals = _values(runs)
     rows = []
     for key, ref in pub.items():
@@ -63,22 +63,22 @@ def report_text(title, runs, summary, rows, setup, quick) -> str:
     lines = [f"# {title}", ""]
     if quick:
         lines += [f"*Reduced run ({setup.duration:g} s ride, {setup.sweep_duration:g} s sweep rides, "
-                  f"{s['sweep designs']} designs, no flat ride): the 1 h numbers of the spec are not computed.*", ""]
-    lines += ["Parameter set `ethanol_bicycle` (chain reference specification): García et al. (2012)'s reformer "
+                  f"{s['sweep designs']} designs, no flat ride): the 1 h reference values are not computed.*", ""]
+    lines += ["Parameter set `ethanol_bicycle` (docs/models/chain.md): García et al. (2012)'s reformer "
               "(σ = 1.6 tubes), a condenser, a PrOx, a 10 L hydrogen buffer with a continuous purge bleed, Hung & "
               "Lim (2020)'s 40-cell stack on reformate (Nernst on the anode H2 pressure, CO overpotential, "
               "cathode at λ_air = 2), DC/DC, hub motor and bicycle under PI speed control at 10.19 m/s, on the "
-              "0 / 1.7 / 2.6 % staircase. Tick scheme of spec §7 (solver `cosim`): every 1 s the reformer "
+              "0 / 1.7 / 2.6 % staircase. Tick scheme of the chain (solver `cosim`): every 1 s the reformer "
               "advances by RK4 at 50 ms, the bicycle at 1 ms under its 10 ms controller, the buffer at 0.1 s, "
               "coupled by tick means.", "",
               "## Published versus reproduced", "",
-              "The reference values of the chain specification (an independent implementation of the same "
-              "algorithm; §6, §7, §9):", "", markdown_table(rows),
+              "Reference values of an independent implementation of the same model and tick scheme "
+              "(docs/studies/ethanol_bicycle.md §2):", "", markdown_table(rows),
               "## What the chain reveals", "",
               f"- **Ethanol per km: {s['ethanol per km [g/km]']:.3f} g/km**; system efficiency (stack electrical "
               f"energy / ethanol LHV, 1235.23 kJ/mol liquid) **{s['system efficiency [-]']:.4f}**, at the wheel "
               f"{s['wheel efficiency [-]']:.4f}. Neither counts the furnace and vaporiser heat, which the purge "
-              "bleed's LHV about covers (spec finding 5).",
+              "bleed's LHV about covers (docs/studies/ethanol_bicycle.md §3).",
               f"- **Against pure hydrogen** (the hung2020 stack at {bike['fuel pressure [bar]']:g} bar, same route "
               f"and speed loop): {bike['distance [m]']:.1f} m against the chain's {ch['final distance [m]']:.1f} m;"
               f" stack energy {bike['stack energy [J]'] / 1e3:.1f} kJ against {ch['final stack energy [J]'] / 1e3:.1f}"
@@ -93,7 +93,7 @@ def report_text(title, runs, summary, rows, setup, quick) -> str:
               "cannot follow 40 s grade steps (its transport delay is 15-45 s); the buffer absorbs the difference.",
               f"- **CO**: the anode holds at most {s['ride max anode CO [ppm]']:.3f} ppm on the ride and "
               f"{s['worst anode CO [ppm]']:.3f} ppm over the whole sweep (PrOx at λ = 2.5).",
-              "", "## Balances (spec §8)", "",
+              "", "## Balances", "",
               "| balance | value |", "|---|---|"]
     lines += [f"| downstream {e} atoms, max relative residual | {v:.1e} |"
               for e, v in s["atom balance closure [-]"].items()]
@@ -106,7 +106,8 @@ def report_text(title, runs, summary, rows, setup, quick) -> str:
     lines += ["", "The downstream balances close to rounding because every connecting flow is a tick mean and every "
               "totaliser advances by the same means. The residual across the reformer does not close in "
               "transients and is not forced to: garcia2012 advects the total molar flow as a front, so a feed step "
-              "reaches the outlet only after the transport delay, as if gas were stored (spec finding 7).", ""]
+              "reaches the outlet only after the transport delay, as if gas were stored "
+              "(docs/studies/ethanol_bicycle.md §3).", ""]
     lines += _sweep_lines(runs, summary)
     lines += ["", "## Cost of a ride", "",
               f"Chain ride of {setup.duration:g} s: {s['simulation wall time [s]']:.2f} s wall "

@@ -22,7 +22,7 @@ from .ethanol_bicycle_runs import TUNING_KEYS
 
 __all__ = ["run_buffer_sweeps", "minimum_volume", "METRICS", "SCENARIO"]
 
-SCENARIO = ('# The chain ride of the study (as scenarios/ethanol_bicycle.toml): the staircase, tick scheme of spec §7\n'
+SCENARIO = ('# The chain ride of the study (as scenarios/ethanol_bicycle.toml): the staircase, its tick scheme\n'
             'params = "ethanol_bicycle"\ndescription = "Ethanol-to-wheel chain on the staircase"\n\n'
             '[simulation]\nduration = 3600.0\nsolver = "cosim"\nlog_interval = 1.0\n')
 """The scenario the sweeps run (written beside their sweep files)."""
