@@ -99,7 +99,7 @@ def test_params_commands_and_help(capsys):
 
 
 @pytest.mark.parametrize("cmd", [[], ["run"], ["params"], ["params", "list"], ["params", "show"],
-                                 ["reproduce"], ["demo"]])
+                                 ["reproduce"], ["study"], ["demo"]])
 def test_help_on_every_command(cmd):
     r = subprocess.run([sys.executable, "-m", "h2loop.cli.main", *cmd, "--help"], capture_output=True,
                        text=True)

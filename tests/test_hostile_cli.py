@@ -17,7 +17,7 @@ SCEN = ROOT / "scenarios" / "first_order_pi.toml"
 
 
 @pytest.mark.parametrize("cmd", [[], ["sweep"], ["sweep", "summary"], ["sweep", "plot"], ["run"], ["params"],
-                                 ["params", "list"], ["params", "show"], ["reproduce"], ["demo"]])
+                                 ["params", "list"], ["params", "show"], ["reproduce"], ["study"], ["demo"]])
 def test_help_shows_no_suppressed_entries(cmd):
     r = subprocess.run([sys.executable, "-m", "h2loop.cli.main", *cmd, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "usage: h2loop" in r.stdout and "SUPPRESS" not in r.stdout, r.stdout
