@@ -25,8 +25,8 @@ def _values(runs) -> dict:
            "stair_min_p_b": float(np.min(np.asarray(c["buffer pressure [bar]"])[np.asarray(c["time [s]"]) <= 240])),
            "stair_min_derate": float(np.min(np.asarray(c["PAS derate [-]"])[np.asarray(c["time [s]"]) <= 240])),
            "stair_derate_time": m["derate time [s]"],
-           "init_p_h2": float(c["anode H2 pressure [bar]"][0]), "init_f_h2": float(c["reformer H2 [mol/s]"][0]),
-           "init_air": float(c["air to PrOx [mol/s]"][0])}
+           "init_p_h2": float(c["anode H2 pressure [bar]"][0]), "init_f_h2": 1e3 * float(c["reformer H2 [mol/s]"][0]),
+           "init_air": 1e3 * float(c["air to PrOx [mol/s]"][0])}
     out["init_z_e"] = float(st["z"][0])
     if m["final distance [m]"] and float(c["time [s]"][-1]) >= 3600.0:
         out |= _cumulative("stair", m) | {"stair_max_co": m["max anode CO [ppm]"]}
