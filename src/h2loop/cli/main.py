@@ -40,15 +40,16 @@ def _parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("reproduce", help="reproduce a seed study", description="Reproduce a study's tables "
                         "and figures next to the published numbers (comparison.csv, report.md, figures).")
-    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, hybrid_bicycle or all")
+    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, ethanol_bicycle, hybrid_bicycle or all")
     rp.add_argument("--out", required=True, help="output folder")
     rp.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     rp.set_defaults(func=_cmd_reproduce)
 
-    st = sub.add_parser("study", help="run one study (same as reproduce)", description="Run one study into "
-                        "--out: its report.md, comparison.csv, summary.json and figures; hybrid_bicycle runs "
-                        "its design sweeps through h2loop sweep (the sweep files land in OUT/hybrid_bicycle/sweeps).")
-    st.add_argument("study", help="hybrid_bicycle, hung2020, maghfiroh2020 or garcia2012")
+    st = sub.add_parser("study", help="run one of h2loop's studies (e.g. ethanol_bicycle)",
+                        description="Run a study into --out/<study>: summary, comparison.csv, report.md, figures "
+                        "(the same studies as reproduce; ethanol_bicycle is the whole ethanol-to-wheel chain; "
+                        "hybrid_bicycle runs its design sweeps through h2loop sweep, into OUT/hybrid_bicycle/sweeps).")
+    st.add_argument("study", help="ethanol_bicycle, hybrid_bicycle, hung2020, maghfiroh2020 or garcia2012")
     st.add_argument("--out", required=True, help="output folder")
     st.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     st.set_defaults(func=_cmd_reproduce)
