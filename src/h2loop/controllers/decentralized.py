@@ -22,6 +22,7 @@ import jax
 import jax.numpy as jnp
 
 from ..core.controller import AbstractController
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
 from .pid import pid_law
@@ -89,8 +90,10 @@ class DecentralizedPI(AbstractController):
 
     Notes
     -----
-    ``params`` holds arrays of one entry per loop: ``kp, ki, u0, u_min, u_max`` (and ``kd = tf = 0``,
-    ``tt = 1`` for the shared PID update), so gains can be batched and differentiated.
+    ``params`` holds one dict per loop, ``params["loop1"]``, ``params["loop2"]``, ...: ``kp, ki, u0, u_min,
+    u_max``, so gains can be batched and differentiated. The controller declares (:attr:`parameters`) the
+    gains it reads as ``kp1, ki1, kp2, ki2, ...`` in absolute SI units (output unit per measurement unit, per
+    second for ``ki``): a system binds them from ``controller.kp1`` etc. by :class:`h2loop.core.declare.Binding`.
     """
 
     params: dict
@@ -98,6 +101,7 @@ class DecentralizedPI(AbstractController):
     outputs: tuple = eqx.field(static=True)
     measurements: tuple = eqx.field(static=True)
     references: tuple = eqx.field(static=True)
+    parameters: tuple = eqx.field(static=True)
 
     def __init__(self, loops, sample_time):
         loops = tuple(loops)
@@ -108,22 +112,22 @@ class DecentralizedPI(AbstractController):
         outs = tuple(lp.output if isinstance(lp.output, Variable) else Variable(lp.output) for lp in loops)
         if len({v.name for v in outs}) != len(outs):
             raise ParameterError("loops", [v.name for v in outs], "loops writing distinct inputs")
-        n = len(loops)
-        arr = lambda key: jnp.asarray([float(getattr(lp, key)) for lp in loops])  # noqa: E731
-        self.params = {
-            "kp": arr("kp"),
-            "ki": arr("ki"),
-            "u0": arr("u_nom"),
-            "u_min": arr("u_min"),
-            "u_max": arr("u_max"),
-            "kd": jnp.zeros(n),
-            "tf": jnp.zeros(n),
-            "tt": jnp.ones(n),
-        }
+        keys = ("kp", "ki", "u_nom", "u_min", "u_max")
+        self.params = {f"loop{i + 1}": {("u0" if k == "u_nom" else k): jnp.asarray(float(getattr(lp, k)))
+                                        for k in keys} for i, lp in enumerate(loops)}
+        self.parameters = tuple(q for i in range(1, len(loops) + 1) for q in (
+            Param(f"kp{i}", "SI", path=(f"loop{i}", "kp")), Param(f"ki{i}", "SI/s", path=(f"loop{i}", "ki"))))
         self.sample_time = float(sample_time)
         self.outputs = outs
         self.measurements = tuple(lp.measurement for lp in loops)
         self.references = tuple(lp.reference for lp in loops)
+
+    def _stacked(self, p):
+        """The loops' numbers as arrays over the loops (in loop order; never dict order), as ``pid_law`` reads."""
+        names = [f"loop{i + 1}" for i in range(len(self.outputs))]
+        out = {k: jnp.stack([p[n][k] for n in names]) for k in ("kp", "ki", "u0", "u_min", "u_max")}
+        zero = jnp.zeros(len(names))
+        return out | {"kd": zero, "tf": zero, "tt": zero + 1.0}
 
     def init(self, p):
         n = len(self.outputs)
@@ -131,11 +135,12 @@ class DecentralizedPI(AbstractController):
         return (z, z, z, jnp.zeros(n, dtype=bool))
 
     def initial_output(self, p):
+        p = self._stacked(p)
         u = jnp.clip(p["u0"], p["u_min"], p["u_max"])
         return {v.name: u[i] for i, v in enumerate(self.outputs)}
 
     def step(self, t, y, r, state, p):
         e = jnp.stack([r[ref] - y[m] for ref, m in zip(self.references, self.measurements, strict=True)])
         law = lambda e_, s_, p_: pid_law(e_, s_, p_, self.sample_time, "parallel", "clamping")  # noqa: E731
-        u, _, state = jax.vmap(law)(e, state, p)
+        u, _, state = jax.vmap(law)(e, state, self._stacked(p))
         return {v.name: u[i] for i, v in enumerate(self.outputs)}, state

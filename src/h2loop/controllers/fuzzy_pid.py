@@ -25,10 +25,12 @@ import equinox as eqx
 import jax.numpy as jnp
 
 from ..core.controller import AbstractController
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
 from .fuzzy import MamdaniFIS
 from .pid import ANTIWINDUP, pid_law
+from .units import ratio
 
 __all__ = ["FuzzyPID", "kp_scheduler", "KP_RULES"]
 
@@ -88,6 +90,10 @@ class FuzzyPID(AbstractController):
     u_min, u_max : float
         Output limits.
     antiwindup : {"clamping", "backcalc", "none"}
+    measurement_unit, power_unit : str
+        Units of the measurement and of the power input, for the units of the declared parameters
+        (:attr:`parameters`: ``kp_min``, ``kp_max`` [output/measurement], ``ki`` [1/s], ``kd`` [s],
+        ``e_scale`` [measurement], ``p_scale`` [power], ``tf`` [s], ``u_min``, ``u_max`` [output]).
     """
 
     params: dict
@@ -98,10 +104,11 @@ class FuzzyPID(AbstractController):
     reference: str = eqx.field(static=True)
     power: str = eqx.field(static=True)
     antiwindup: str = eqx.field(static=True)
+    parameters: tuple = eqx.field(static=True)
 
     def __init__(self, measurement, reference, power, output, sample_time, fis=None, *, kp_min=0.0,
                  kp_max=0.6, ki=0.386 / 0.3, kd=0.042 / 0.3, e_scale=100.0, p_scale=66.0, tf=0.0,
-                 u_min=0.0, u_max=12.0, antiwindup="clamping"):
+                 u_min=0.0, u_max=12.0, antiwindup="clamping", measurement_unit="-", power_unit="W"):
         if not sample_time > 0:
             raise ParameterError("sample_time", sample_time, "(0, inf) s")
         for name, v in (("e_scale", e_scale), ("p_scale", p_scale)):
@@ -121,6 +128,10 @@ class FuzzyPID(AbstractController):
         self.outputs = (output if isinstance(output, Variable) else Variable(output),)
         self.measurement, self.reference, self.power = measurement, reference, power
         self.antiwindup = antiwindup
+        u, y = self.outputs[0].unit, measurement_unit
+        self.parameters = (Param("kp_min", ratio(u, y)), Param("kp_max", ratio(u, y)), Param("ki", "1/s"),
+                           Param("kd", "s"), Param("e_scale", ratio(y, "-")), Param("p_scale", ratio(power_unit, "-")),
+                           Param("tf", "s"), Param("u_min", ratio(u, "-")), Param("u_max", ratio(u, "-")))
 
     def init(self, p):
         z = jnp.zeros(())

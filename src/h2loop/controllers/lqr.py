@@ -27,8 +27,10 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..core.controller import AbstractController
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
+from .units import per_second, ratio
 
 __all__ = ["lqr", "dlqr", "tracking_gain", "inverse_lqr_siso", "LQRTracking"]
 
@@ -166,6 +168,10 @@ class LQRTracking(AbstractController):
         Integral gain (of the integrated error, per second).
     u_min, u_max : float
         Output limits.
+    measurement_unit : str
+        Unit of the tracked measurement, for the units of the declared parameters (:attr:`parameters`:
+        ``ki`` [output unit/(measurement unit s)], ``u_min``, ``u_max``). ``K`` and ``N_r`` are not declared:
+        N_r follows from K (:func:`tracking_gain`), so a system builds both together.
     """
 
     params: dict
@@ -174,9 +180,10 @@ class LQRTracking(AbstractController):
     state_names: tuple = eqx.field(static=True)
     measurement: str = eqx.field(static=True)
     reference: str = eqx.field(static=True)
+    parameters: tuple = eqx.field(static=True)
 
     def __init__(self, K, state_names, measurement, reference, output, sample_time, *, nr=1.0, ki=0.0,
-                 u_min=-np.inf, u_max=np.inf):
+                 u_min=-np.inf, u_max=np.inf, measurement_unit="-"):
         K = np.asarray(K, dtype=float).reshape(-1)
         if K.size != len(state_names):
             raise ParameterError("K", K.tolist(), f"{len(state_names)} gains, one per state")
@@ -190,6 +197,9 @@ class LQRTracking(AbstractController):
         self.outputs = (output if isinstance(output, Variable) else Variable(output),)
         self.state_names = tuple(state_names)
         self.measurement, self.reference = measurement, reference
+        u = self.outputs[0].unit
+        self.parameters = (Param("ki", per_second(u, measurement_unit)), Param("u_min", ratio(u, "-")),
+                           Param("u_max", ratio(u, "-")))
 
     def _prev_names(self):
         return tuple(n[:-5] for n in self.state_names if n.endswith("@prev"))

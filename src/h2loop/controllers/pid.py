@@ -27,13 +27,29 @@ import equinox as eqx
 import jax.numpy as jnp
 
 from ..core.controller import AbstractController, read
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
+from .units import per_second, ratio, times_second
 
-__all__ = ["PID", "pid_law", "FORMS", "ANTIWINDUP"]
+__all__ = ["PID", "pid_law", "pid_parameters", "FORMS", "ANTIWINDUP"]
 
 FORMS = ("parallel", "ideal")
 ANTIWINDUP = ("clamping", "backcalc", "none")
+
+
+def pid_parameters(output_unit: str = "-", measurement_unit: str = "-", form: str = "parallel"):
+    """The numbers a :class:`PID` reads, with their units: ``kp, ki, kd, tf, u_min, u_max``.
+
+    Gains in the output unit per measurement unit (parallel form; the ideal form's ``ki`` is 1/s and ``kd``
+    is s), ``tf`` in s, the limits in the output unit. ``u0`` and ``tt`` are construction constants (the
+    operating point and the back-calculation time), not parameters of a set.
+    """
+    u, y = output_unit, measurement_unit
+    ideal = form == "ideal"
+    return (Param("kp", ratio(u, y)), Param("ki", "1/s" if ideal else per_second(u, y)),
+            Param("kd", "s" if ideal else times_second(u, y)), Param("tf", "s"), Param("u_min", ratio(u, "-")),
+            Param("u_max", ratio(u, "-")))
 
 
 def pid_law(e, state, p, Ts, form="parallel", antiwindup="clamping"):
@@ -87,6 +103,9 @@ class PID(AbstractController):
     antiwindup : {"clamping", "backcalc", "none"}
     tt : float
         Tracking time constant of ``"backcalc"`` [s].
+    measurement_unit : str
+        Unit of the measurement, for the units of the declared gains (:attr:`parameters`,
+        :func:`pid_parameters`); the output's unit is the output Variable's.
     """
 
     params: dict
@@ -96,9 +115,11 @@ class PID(AbstractController):
     reference: str = eqx.field(static=True)
     form: str = eqx.field(static=True)
     antiwindup: str = eqx.field(static=True)
+    parameters: tuple = eqx.field(static=True)
 
     def __init__(self, measurement, reference, output, sample_time, *, kp=1.0, ki=0.0, kd=0.0, tf=0.0,
-                 u0=0.0, u_min=-jnp.inf, u_max=jnp.inf, form="parallel", antiwindup="clamping", tt=1.0):
+                 u0=0.0, u_min=-jnp.inf, u_max=jnp.inf, form="parallel", antiwindup="clamping", tt=1.0,
+                 measurement_unit="-"):
         if form not in FORMS:
             raise ParameterError("form", form, "one of " + ", ".join(FORMS))
         if antiwindup not in ANTIWINDUP:
@@ -115,6 +136,7 @@ class PID(AbstractController):
         self.outputs = (output if isinstance(output, Variable) else Variable(output),)
         self.measurement, self.reference = measurement, reference
         self.form, self.antiwindup = form, antiwindup
+        self.parameters = pid_parameters(self.outputs[0].unit, measurement_unit, form)
 
     def init(self, p):
         z = jnp.zeros(())
