@@ -43,7 +43,7 @@ def test_identified_model_discrete_reading():
 def test_plant_keeps_dc_gain_and_dominant_pole(plant):
     """Oracle: python-control sample_system (ZOH, Ts = 0.5 s) of the linear speed dynamics: pole 0.942443,
     DC gain 200 rpm / 12 V; the sampled step stays within 4.5 % of eq. (1)'s final value."""
-    p = {k: float(v) for k, v in plant.params.items()}
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
     a = -(p["k"] ** 2 / p["R"] + p["b"]) / p["J"]
     bu = p["k"] / p["R"] / p["J"]
     sysd = control.sample_system(control.ss([[a]], [[bu]], [[RPM_PER_RAD_S]], [[0]]), 0.5, method="zoh")
@@ -58,7 +58,7 @@ def test_plant_keeps_dc_gain_and_dominant_pole(plant):
 def test_constant_voltage_analytic_energy(plant):
     """Oracle: ω(t) = ω∞(1 - e^{-t/τ}), i = (u - kω)/R, E = (u/R)(uT - kω∞(T - τ(1 - e^{-T/τ}))) (rel
     1e-9)."""
-    p = {k: float(v) for k, v in plant.params.items()}
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
     u, T = 9.0, 30.0
     c = p["k"] ** 2 / p["R"] + p["b"]
     tau, w_inf = p["J"] / c, p["k"] * u / p["R"] / c
@@ -74,7 +74,7 @@ def test_constant_voltage_analytic_energy(plant):
 
 def test_saturation_and_load_steady_state(plant):
     """Oracle: the steady state (k u/R - μ m g r)/(k²/R + b) with u clipped to 12 V; 12 V gives 200 rpm."""
-    p = {k: float(v) for k, v in plant.params.items()}
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
     m = 3.0
     traj = simulate(plant, None, Scenario(150.0, {"voltage": Constant(20.0), "load mass": Constant(m)},
                                           solver=SolverOptions("rk4", step=0.5), tick=0.5))

@@ -50,12 +50,13 @@ import equinox as eqx
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.plant import AbstractPlant
 from ..core.variable import variables
 
 __all__ = ["IDENTIFIED_A", "IDENTIFIED_B", "IDENTIFIED_C", "identified_step", "ConveyorPlant",
-           "motor_constants", "RPM_PER_RAD_S"]
+           "CalibratedConveyor", "CONVEYOR_PARAMETERS", "motor_constants", "RPM_PER_RAD_S"]
 
 IDENTIFIED_A = np.array([[0.9, 0.04], [1.0, 0.0]])
 IDENTIFIED_B = np.array([[1.0], [0.0]])
@@ -76,18 +77,21 @@ def identified_step(u, n) -> np.ndarray:
     return np.array(ys)
 
 
-def motor_constants(dc_gain_rpm_per_v, time_constant, stall_current, voltage, no_load_current):
+def motor_constants(dc_gain_rpm_per_v, time_constant, stall_current, voltage, no_load_current, xp=None):
     """``(R, k, b, J)`` of the shaft-referred motor with the given steady gain, time constant and currents.
 
     ``R = V / I_stall``; ``k`` from ``I_nl = (V - k ω_nl) / R`` at ``ω_nl = G V``; ``b`` from ``G = k/(R b +
     k²)``;
-    ``J`` from ``τ = J R / (R b + k²)``.
+    ``J`` from ``τ = J R / (R b + k²)``. With ``xp`` (``jax.numpy``) the same arithmetic on arrays or tracers,
+    unchecked (the check runs once on the numbers, when a plant is built).
     """
     G = dc_gain_rpm_per_v / RPM_PER_RAD_S
     R = voltage / stall_current
     k = (voltage - R * no_load_current) / (G * voltage)
     b = (k / G - k * k) / R
     J = time_constant * (R * b + k * k) / R
+    if xp is not None:
+        return R, k, b, J
     for name, v in (("R", R), ("k", k), ("b", b), ("J", J)):
         if not (v > 0 and math.isfinite(v)):
             raise ParameterError(f"motor constant {name}", v, "(0, inf): check stall and no-load currents")
@@ -143,16 +147,102 @@ class ConveyorPlant(AbstractPlant):
     @staticmethod
     def current(x, u, p):
         """Armature current [A] and the applied (saturated) voltage [V]."""
-        v = jnp.clip(u[0], p["v_min"], p["v_max"])
-        return (v - p["k"] * x[0]) / p["R"], v
+        return _current(x, u, p)
 
     def f(self, t, x, u, p):
-        i, v = self.current(x, u, p)
-        m = jnp.maximum(u[1], 0.0)
-        load = p["mu"] * m * G_STD * p["r"] * jnp.tanh(x[0] / p["w_eps"])
-        dw = (p["k"] * i - p["b"] * x[0] - load) / (p["J"] + m * p["r"] ** 2)
-        return jnp.stack([dw, v * i])
+        return _f(x, u, p)
 
     def g(self, t, x, u, p):
-        i, v = self.current(x, u, p)
-        return jnp.stack([x[0] * RPM_PER_RAD_S, i, v * i, v])
+        return _g(x, u, p)
+
+
+def _current(x, u, p):
+    v = jnp.clip(u[0], p["v_min"], p["v_max"])
+    return (v - p["k"] * x[0]) / p["R"], v
+
+
+def _f(x, u, p):
+    i, v = _current(x, u, p)
+    m = jnp.maximum(u[1], 0.0)
+    load = p["mu"] * m * G_STD * p["r"] * jnp.tanh(x[0] / p["w_eps"])
+    dw = (p["k"] * i - p["b"] * x[0] - load) / (p["J"] + m * p["r"] ** 2)
+    return jnp.stack([dw, v * i])
+
+
+def _g(x, u, p):
+    i, v = _current(x, u, p)
+    return jnp.stack([x[0] * RPM_PER_RAD_S, i, v * i, v])
+
+
+CONVEYOR_PARAMETERS = (
+    Param("identified.dc_gain", "rpm/V"), Param("identified.dominant_pole", "-"), Param("motor.voltage", "V"),
+    Param("motor.stall_current", "A"), Param("motor.no_load_current", "A"), Param("drum_radius", "m"),
+    Param("belt_friction", "-"),
+)
+"""What :class:`CalibratedConveyor` reads under ``plant.``: eq. (1)'s DC gain and dominant pole, the motor's
+rated voltage, stall and no-load currents, the drum radius and the belt friction."""
+
+
+class CalibratedConveyor(AbstractPlant):
+    """The conveyor of :class:`ConveyorPlant` with its motor constants computed from the identified model.
+
+    ``params`` is the declaration :data:`CONVEYOR_PARAMETERS` (nested: ``identified``, ``motor``,
+    ``drum_radius``, ``belt_friction``); :meth:`constants` derives ``R, k, b, J`` from it inside the equations
+    (:func:`motor_constants` with ``τ = -T_s / ln(dominant pole)``), so a design of any declared key is a
+    number of the built plant. The driver range is ``[0, motor.voltage]``.
+
+    Parameters
+    ----------
+    params : mapping
+        The declared parameters, e.g. ``bind(CONVEYOR_PARAMETERS, params.load("maghfiroh2020"), "plant")``.
+    sample_time : float
+        T_s [s] of the identification (the controller's sample time), static.
+    speed_eps : float
+        ω_ε [rad/s] of the smooth sign of the load friction.
+
+    Raises
+    ------
+    ParameterError
+        When the motor constants of ``params`` are not all positive (checked once, on the numbers).
+    """
+
+    params: dict
+    sample_time: float = eqx.field(static=True)
+    speed_eps: float = eqx.field(static=True)
+    states: tuple = eqx.field(static=True, default=ConveyorPlant.states)
+    inputs: tuple = eqx.field(static=True, default=ConveyorPlant.inputs)
+    outputs: tuple = eqx.field(static=True, default=ConveyorPlant.outputs)
+
+    parameters = CONVEYOR_PARAMETERS
+
+    def __init__(self, params, sample_time, speed_eps=0.05):
+        if not (isinstance(sample_time, int | float) and 0 < sample_time < math.inf):
+            raise ParameterError("controller.sample_time", sample_time, "(0, inf) s")
+        self.sample_time, self.speed_eps = float(sample_time), float(speed_eps)
+        self.params = {g: ({k: jnp.asarray(float(v)) for k, v in val.items()} if isinstance(val, dict)
+                           else jnp.asarray(float(val))) for g, val in params.items()}
+        ident, motor = params["identified"], params["motor"]
+        pole = float(ident["dominant_pole"])
+        if not 0.0 < pole < 1.0:
+            raise ParameterError("plant.identified.dominant_pole", pole, "(0, 1)")
+        R, k, b, J = motor_constants(float(ident["dc_gain"]), -self.sample_time / math.log(pole),
+                                     float(motor["stall_current"]), float(motor["voltage"]),
+                                     float(motor["no_load_current"]))  # raises for a non-positive constant
+        ConveyorPlant(R, k, b, J, drum_radius=float(params["drum_radius"]),  # the range checks
+                      belt_friction=float(params["belt_friction"]), v_min=0.0, v_max=float(motor["voltage"]),
+                      speed_eps=self.speed_eps)
+
+    def constants(self, p, xp=jnp) -> dict:
+        """The physical constants of :class:`ConveyorPlant` (``R, k, b, J, r, mu, v_min, v_max, w_eps``)."""
+        ident, motor = p["identified"], p["motor"]
+        tau = -self.sample_time / xp.log(ident["dominant_pole"])
+        R, k, b, J = motor_constants(ident["dc_gain"], tau, motor["stall_current"], motor["voltage"],
+                                     motor["no_load_current"], xp=xp)
+        return {"R": R, "k": k, "b": b, "J": J, "r": p["drum_radius"], "mu": p["belt_friction"],
+                "v_min": 0.0 * motor["voltage"], "v_max": motor["voltage"], "w_eps": self.speed_eps}
+
+    def f(self, t, x, u, p):
+        return _f(x, u, self.constants(p))
+
+    def g(self, t, x, u, p):
+        return _g(x, u, self.constants(p))

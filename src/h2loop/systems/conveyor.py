@@ -12,17 +12,16 @@ voltage within ``[controller.u_min, controller.u_max]``. Signals: ``speed refere
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..analysis.metrics import energy, iae, ise, itae, step_info
 from ..controllers.fuzzy import MamdaniFIS
 from ..controllers.fuzzy_pid import FuzzyPID
 from ..controllers.lqr import LQRTracking, tracking_gain
-from ..controllers.pid import PID
+from ..controllers.pid import PID, pid_parameters
+from ..core.declare import Binding, bind
 from ..core.errors import ParameterError
 from ..core.signal import Constant
 from ..core.variable import Variable
-from ..models.conveyor import IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C, ConveyorPlant, motor_constants
+from ..models.conveyor import CONVEYOR_PARAMETERS, IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C, CalibratedConveyor
 from ..params import path as param_path
 from .base import System
 
@@ -30,19 +29,34 @@ REFERENCE = "speed reference [rpm]"
 CONTROLLERS = ("pid", "lqr", "fuzzy_pid")
 
 
-def plant_from(params) -> ConveyorPlant:
+LIMITS = ("u_min", "u_max")
+"""Read under ``controller.`` by every controller kind; the rest under ``controller.<kind>.``."""
+PREFIX = {"pid": "controller.pid", "lqr": "controller.lqr", "fuzzy_pid": "controller.fuzzy"}
+BOUND_PLANT_KEYS = ("identified.dominant_pole", "drum_radius", "belt_friction")
+"""Plant keys a sweep applies to the built plant: their ranges in the set are their whole validity. The motor
+keys need the motor-constant check of :class:`CalibratedConveyor` and are built per design."""
+
+
+def plant_from(params) -> CalibratedConveyor:
     """The electro-mechanical plant calibrated to eq. (1) at the sample time (``models/conveyor.py``)."""
-    ts = params["controller.sample_time"]
-    tau = -ts / np.log(params["plant.identified.dominant_pole"])
-    R, k, b, J = motor_constants(params["plant.identified.dc_gain"], tau, params["plant.motor.stall_current"],
-                                 params["plant.motor.voltage"], params["plant.motor.no_load_current"])
-    return ConveyorPlant(R, k, b, J, drum_radius=params["plant.drum_radius"],
-                         belt_friction=params["plant.belt_friction"], v_min=0.0,
-                         v_max=params["plant.motor.voltage"])
+    return CalibratedConveyor(bind(CONVEYOR_PARAMETERS, params, "plant"), params["controller.sample_time"])
+
+
+def _split(decl, kind):
+    """The controller's declaration as ``(prefix, params)`` groups: limits under ``controller.``."""
+    return [("controller", [q for q in decl if q.name in LIMITS]),
+            (PREFIX[kind], [q for q in decl if q.name not in LIMITS])]
+
+
+def _values(params, decl, kind) -> dict:
+    out = {}
+    for prefix, group in _split(decl, kind):
+        out |= bind([q for q in group if q.full_key(prefix) in params.parameters], params, prefix)
+    return out
 
 
 def controller_from(params, kind=None):
-    """The speed controller named by ``controller.type`` (or ``kind``)."""
+    """The speed controller named by ``controller.type`` (or ``kind``), bound from its declared keys."""
     kind = params["controller.type"] if kind is None else kind
     if kind not in CONTROLLERS:
         raise ParameterError("controller.type", kind, "one of " + ", ".join(CONTROLLERS))
@@ -52,28 +66,38 @@ def controller_from(params, kind=None):
         raise ParameterError("controller.u_min", lo, f"below controller.u_max = {hi:g}")
     out = Variable("voltage", "V")
     if kind == "pid":
-        return PID("speed", REFERENCE, out, ts, kp=params["controller.pid.kp"],
-                   ki=params["controller.pid.ki"], kd=params["controller.pid.kd"],
-                   tf=params["controller.pid.tf"], u_min=lo, u_max=hi)
+        v = _values(params, pid_parameters("V", "rpm"), kind)
+        return PID("speed", REFERENCE, out, ts, measurement_unit="rpm", **v)
     if kind == "lqr":
         K = [params["controller.lqr.k1"], params["controller.lqr.k2"]]
         nr = tracking_gain(IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C, K, discrete=True)
-        return LQRTracking(K, ["speed", "speed@prev"], "speed", REFERENCE, out, ts, nr=nr,
-                           ki=params["controller.lqr.ki"], u_min=lo, u_max=hi)
+        v = _values(params, LQRTracking(K, ["speed", "speed@prev"], "speed", REFERENCE, out, ts,
+                                        measurement_unit="rpm").parameters, kind)
+        return LQRTracking(K, ["speed", "speed@prev"], "speed", REFERENCE, out, ts, nr=nr, measurement_unit="rpm",
+                           **v)
     fis = MamdaniFIS.from_fis(param_path("maghfiroh2020_kp.fis"))
-    return FuzzyPID("speed", REFERENCE, "electrical power", out, ts, fis,
-                    kp_min=params["controller.fuzzy.kp_min"], kp_max=params["controller.fuzzy.kp_max"],
-                    ki=params["controller.fuzzy.ki"], kd=params["controller.fuzzy.kd"],
-                    e_scale=params["controller.fuzzy.e_scale"], p_scale=params["controller.fuzzy.p_scale"],
-                    u_min=lo, u_max=hi)
+    decl = FuzzyPID("speed", REFERENCE, "electrical power", out, ts, fis, measurement_unit="rpm").parameters
+    return FuzzyPID("speed", REFERENCE, "electrical power", out, ts, fis, measurement_unit="rpm",
+                    **_values(params, decl, kind))
+
+
+def binding(params, plant, ctrl) -> Binding:
+    """The declared keys a sweep applies without rebuilding: :data:`BOUND_PLANT_KEYS` and the controller's
+    gains in the set. Not the limits (``u_min < u_max`` is checked when built), nor the LQR's K (its
+    feed-forward N_r follows from it)."""
+    plant_part = [q for q in plant.parameters if q.name in BOUND_PLANT_KEYS]
+    prefix = PREFIX[params["controller.type"]]
+    gains = [q for q in ctrl.parameters if q.name not in LIMITS and q.full_key(prefix) in params.parameters]
+    return Binding.of([(0, (), "plant", plant_part), (1, (), prefix, gains)])
 
 
 def build(params) -> System:
     """Plant, the chosen controller and a 100 rpm no-load set point."""
     signals = {REFERENCE: Constant(100.0), "load mass": Constant(0.0)}
-    return System(plant_from(params), (controller_from(params),), signals,
+    plant, ctrl = plant_from(params), controller_from(params)
+    return System(plant, (ctrl,), signals,
                   overview=("speed [rpm]", REFERENCE, "voltage [V]", "electrical power [W]", "energy [J]"),
-                  summarize=summarize)
+                  summarize=summarize, binding=binding(params, plant, ctrl))
 
 
 def summarize(traj) -> dict:
