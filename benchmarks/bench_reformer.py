@@ -57,10 +57,11 @@ def scipy_closed_loop(system, horizon):
     p = plant.params
     f = jax.jit(lambda x, u: plant.f(0.0, x, u, p))
     g = jax.jit(lambda x, u: plant.g(0.0, x, u, p))
-    cp = {k: np.asarray(v) for k, v in ctrl.params.items()}
+    cp = {k: np.stack([np.asarray(ctrl.params[f"loop{i + 1}"][k]) for i in range(len(ctrl.outputs))])
+          for k in ("kp", "ki", "u0", "u_min", "u_max")}
     S = _sparsity(plant)
     x = np.asarray(plant.initial_state(p))
-    u = np.asarray(p["u_nom"]).copy()
+    u = np.asarray(plant.nominal_inputs(p)).copy()
     idx = [plant.input_index(v.name) for v in ctrl.outputs]
     I = np.zeros(2)
     ts = ctrl.sample_time
@@ -102,7 +103,7 @@ def main(horizon: float = 15000.0, with_scipy: bool = True):
     recs = []
 
     ss = jax.jit(lambda u: march(u, p, plant.nodes)[0])
-    first, best, _ = timed(lambda: ss(p["u_nom"] * 1.001).block_until_ready(), repeat=20)
+    first, best, _ = timed(lambda: ss(plant.nominal_inputs(p) * 1.001).block_until_ready(), repeat=20)
     recs.append(record("reformer steady state (N=15, 285 states)", "h2loop march (jit)", best, first - best))
 
     sc = Scenario(horizon, dict(system.signals), solver=SolverOptions("rosenbrock", rtol=RTOL, atol=ATOL))

@@ -23,7 +23,7 @@ out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
 plant = reformer.make_plant(params.load("garcia2012"))
 p = plant.params
 outlet = jax.jit(lambda u: march(u, p, plant.nodes)[0][2, -1])  # the steady outlet flows of the last node
-u0 = np.asarray(p["u_nom"])
+u0 = np.asarray(plant.nominal_inputs(p))
 names = [v.name for v in plant.inputs]
 
 

@@ -9,8 +9,9 @@ from scipy.linalg import expm
 
 from h2loop import params
 from h2loop.core import ParameterError, Scenario, SolverOptions, Step
+from h2loop.core.declare import bind
 from h2loop.models import LinearPlant
-from h2loop.models.reformer import ReformerPlant
+from h2loop.models.reformer import PARAMETERS, ReformerPlant, nominal_inputs
 from h2loop.sim import simulate
 from h2loop.sim.block_rosenbrock import (
     BlockPattern,
@@ -20,7 +21,6 @@ from h2loop.sim.block_rosenbrock import (
     jacobian_blocks,
     make_stepper,
 )
-from h2loop.systems.reformer import plant_params
 
 G = 0.43586652150845899941601945119356
 
@@ -28,9 +28,9 @@ G = 0.43586652150845899941601945119356
 @pytest.fixture(scope="module")
 def small():
     """The reformer with 4 nodes per stage (layout 285: 76 states), a +10 % ethanol step applied."""
-    p = {k: jnp.asarray(v, dtype=float) for k, v in plant_params(params.load("garcia2012")).items()}
+    p = jax.tree_util.tree_map(jnp.asarray, bind(PARAMETERS, params.load("garcia2012"), "plant"))
     plant = ReformerPlant(p, 4, "285")
-    u = p["u_nom"] * jnp.array([1.1, 1, 1, 1, 1, 1])
+    u = nominal_inputs(p) * jnp.array([1.1, 1, 1, 1, 1, 1])
     x0 = plant.initial_state(p)
     f = lambda t, z: plant.f(t, z, u, p)  # noqa: E731
     return plant, f, x0, block_pattern(plant, len(plant.states))
@@ -95,9 +95,9 @@ def test_convergence_order_is_three(small):
 
 def test_reformer_step_response_matches_scipy_bdf():
     """Oracle: scipy solve_ivp BDF (exact Jacobian) at rtol 1e-9 on the 285-state plant (+10 % F_E step)."""
-    p = {k: jnp.asarray(v, dtype=float) for k, v in plant_params(params.load("garcia2012")).items()}
+    p = jax.tree_util.tree_map(jnp.asarray, bind(PARAMETERS, params.load("garcia2012"), "plant"))
     plant = ReformerPlant(p, 15, "285")
-    u0 = np.asarray(p["u_nom"])
+    u0 = np.asarray(nominal_inputs(p))
     sig = {v.name: float(u0[i]) for i, v in enumerate(plant.inputs)}
     sig["F_E"] = Step(0.0, u0[0], 1.1 * u0[0])
     sc = Scenario(20.0, sig, solver=SolverOptions("rosenbrock", rtol=1e-7, atol=1e-12), tick=1.0)

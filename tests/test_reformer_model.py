@@ -7,11 +7,12 @@ import pytest
 
 from h2loop import params
 from h2loop.core import ParameterError, Scenario, SolverOptions, Step
-from h2loop.models.reformer import ReformerPlant
+from h2loop.core.declare import bind
+from h2loop.models.reformer import PARAMETERS, ReformerPlant, nominal_inputs
 from h2loop.models.reformer import layout as lay
 from h2loop.models.reformer.thermo import ATOMS, NU, cp, equilibrium_constant, reaction_enthalpy
 from h2loop.sim import simulate
-from h2loop.systems.reformer import make_plant, plant_params
+from h2loop.systems.reformer import make_plant
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +48,7 @@ def test_every_reaction_conserves_atoms():
 def test_layouts_have_285_and_360_states(plant):
     """Oracle: the seed's 285 ODEs (section 2) and the spec §7 count 15 × 8 × 3 = 360."""
     assert len(plant.states) == 285
-    p = plant_params(params.load("garcia2012"))
+    p = bind(PARAMETERS, params.load("garcia2012"), "plant")
     assert len(ReformerPlant(p, 15, "360").states) == 360
     assert plant.states[0].label == "F_EtOH S1 node 1 [mol/s]"
     assert plant.states[4].label == "T S1 node 1 [K]"
@@ -58,11 +59,11 @@ def test_layouts_have_285_and_360_states(plant):
 def test_layouts_give_the_same_derivatives(plant):
     """Oracle: layout equivalence (spec §7): the 285 derivatives are a subset of the 360 ones."""
     p = plant.params
-    big = ReformerPlant({k: v for k, v in p.items()}, 15, "360")
+    big = ReformerPlant(dict(p), 15, "360")
     x = plant.initial_state(p)
     rng = np.random.default_rng(0)
     x = x * (1 + 0.05 * rng.standard_normal(x.shape))
-    u = p["u_nom"] * jnp.array([1.1, 0.95, 1.0, 1.02, 0.99, 1.01])
+    u = nominal_inputs(p) * jnp.array([1.1, 0.95, 1.0, 1.02, 0.99, 1.01])
     X = plant.stage_arrays(x)
     f285 = jax.jit(lambda *a: plant.f(*a))(0.0, x, u, p)
     f360 = jax.jit(lambda *a: big.f(*a))(0.0, lay.pack(X, "360"), u, p)
@@ -73,7 +74,7 @@ def test_declared_block_structure_covers_the_jacobian(plant):
     """Oracle: the dense AD Jacobian's sparsity lies inside the declared node blocks (spec §7 pattern)."""
     p = plant.params
     x = plant.initial_state(p)
-    J = np.asarray(jax.jit(jax.jacfwd(lambda z: plant.f(0.0, z, p["u_nom"], p)))(x))
+    J = np.asarray(jax.jit(jax.jacfwd(lambda z: plant.f(0.0, z, nominal_inputs(p), p)))(x))
     sizes, far = plant.block_structure()
     off = np.concatenate([[0], np.cumsum(sizes)])
     allowed = np.zeros_like(J, dtype=bool)
@@ -89,20 +90,20 @@ def test_declared_block_structure_covers_the_jacobian(plant):
 
 def test_bad_structure_raises():
     """Oracle: boundary validation names the parameter and the valid range."""
-    p = plant_params(params.load("garcia2012"))
+    p = bind(PARAMETERS, params.load("garcia2012"), "plant")
     with pytest.raises(ParameterError, match="plant.layout"):
         ReformerPlant(p, 15, "300")
     with pytest.raises(ParameterError, match="plant.nodes"):
         ReformerPlant(p, 1, "285")
     with pytest.raises(ParameterError, match="k_ref"):
-        ReformerPlant({**p, "k_ref": [1.0, 2.0]}, 15, "285")
+        ReformerPlant({**p, "k_ref": {**p["k_ref"], "S1": [1.0, 2.0]}}, 15, "285")
 
 
 def test_ethanol_step_shows_the_11_s_pure_delay(plant):
     """Oracle: seed section 3 ("pure delay of approximately 11 s") and spec §12 (t2% = 11.0 s, t63% = 15.8 s,
     final change +8.22 % of F_H2 for a +10 % ethanol step)."""
     p = plant.params
-    u0 = np.asarray(p["u_nom"])
+    u0 = np.asarray(nominal_inputs(p))
     names = [v.name for v in plant.inputs]
     sig = {n: float(v) for n, v in zip(names, u0, strict=True)}
     sig["F_E"] = Step(0.0, u0[0], 1.1 * u0[0])

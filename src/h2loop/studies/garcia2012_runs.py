@@ -59,7 +59,7 @@ def context(params) -> Context:
     plant = ref.make_plant(params)
     p = plant.params
     outlet = jax.jit(jax.vmap(lambda u: march(u, p, plant.nodes)[0][2, -1]))
-    u0 = np.asarray(p["u_nom"])
+    u0 = np.asarray(plant.nominal_inputs(p))
     ctx = Context(params, plant, u0, np.zeros(2), outlet)
     ctx.y0 = ctx.steady(u0)[0]
     return ctx
@@ -182,13 +182,13 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
     refs = refs or ((duration, 1.0, 1.0), (duration, 1.0, 1.0))
     ctrl = ref.make_controller(ctx.params, structure, gains)
     pp = dict(ctx.plant.params)
-    cp = dict(ctrl.params)
+    cp = {loop: dict(v) for loop, v in ctrl.params.items()}
     y0 = ctx.y0
     if u_op is not None:
         u_op = np.asarray(u_op, dtype=float)
-        pp["u_nom"] = jnp.asarray(u_op)
-        idx = [INPUT_NAMES.index(n) for n in ref.STRUCTURES[structure]]
-        cp["u0"] = jnp.asarray(u_op[idx])
+        pp["nominal"] = {n: jnp.asarray(u_op[i]) for i, n in enumerate(INPUT_NAMES)}
+        for i, n in enumerate(ref.STRUCTURES[structure]):
+            cp[f"loop{i + 1}"]["u0"] = jnp.asarray(u_op[INPUT_NAMES.index(n)])
         y0 = ctx.steady(u_op)[0]
     sub = dataclasses.replace(ctx, y0=y0, u0=ctx.u0 if u_op is None else u_op)
     sig = _signals(sub, structure, refs, dist or {})

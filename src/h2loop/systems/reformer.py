@@ -13,12 +13,19 @@ its nominal steady state, with one of the five pairings of Table 1 (``controller
  5    T_F1           T_F2
 ====  =============  =============
 
-PI gains ``controller.kp1/ki1/kp2/ki2`` (parallel form, absolute SI units, spec §15): Table 3's values of the
-chosen structure unless the keys are overridden. Actuator limits: flows within ``controller.flow_limits`` ×
+PI gains (parallel form, absolute SI units, spec §15) by ``controller.gain_source``: ``"table3"`` (default)
+takes Table 3's row of the chosen structure (``controller.table3``), ``"explicit"`` takes
+``controller.kp1/ki1/kp2/ki2``. Actuator limits: flows within ``controller.flow_limits`` ×
 nominal, temperatures within nominal × (1 ∓ ``controller.temperature_band``) and
 ``controller.temperature_limits``. Default signals: the published set-point scenario of the chosen structure
 (seed §4: e.g. structure 1, +10 % CO at 50 s and +10 % H2 at 400 s) and the non-manipulated inputs at
 their nominal values (a scenario file replaces any of them by name, e.g. a 2 % disturbance step).
+
+Binding (:class:`~h2loop.core.declare.Binding`): the plant reads its declared ``plant.*`` keys
+(:data:`h2loop.models.reformer.PARAMETERS`) and the controller its gains ``kp1 .. ki2``. Only the explicit
+gains are bound for sweeps without rebuilding: every plant key moves the nominal steady state, and the
+default set-points and input signals are relative to it, so a design of a plant key is built on its own (and
+a sweep refuses it unless the scenario gives those signals explicitly).
 """
 
 from __future__ import annotations
@@ -26,6 +33,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..controllers.decentralized import DecentralizedPI, Loop
+from ..core.declare import Binding, bind
+from ..core.errors import ParameterError
 from ..core.signal import Constant, Steps
 from ..models.reformer import ReformerPlant
 from ..models.reformer.reactor import INPUTS
@@ -33,7 +42,8 @@ from .base import System
 
 __all__ = [
     "build",
-    "plant_params",
+    "binding",
+    "GAIN_KEYS",
     "make_plant",
     "make_controller",
     "gains",
@@ -68,39 +78,25 @@ SETPOINT_SCENARIOS = {
 _INPUT_NAMES = tuple(v.name for v in INPUTS)
 
 
-def plant_params(params) -> dict:
-    """The plant's parameter pytree (SI units) from a ``garcia2012``-style parameter set."""
-    g = params.__getitem__
-    return {
-        "P": g("plant.pressure"),
-        "R": g("plant.gas_constant"),
-        "D": g("plant.tube_diameter"),
-        "L": np.asarray(g("plant.stage_length"), float),
-        "eps": g("plant.open_fraction"),
-        "rho_b": g("plant.bulk_density"),
-        "c_s": g("plant.solid_heat_capacity"),
-        "f_solid": g("plant.solid_fraction"),
-        "U": g("plant.wall_heat_transfer"),
-        "T_ref": g("plant.T_ref"),
-        "k_ref": np.asarray([g(f"plant.k_ref.S{s}") for s in (1, 2, 3)], float),
-        "E": np.asarray([g(f"plant.E.S{s}") for s in (1, 2, 3)], float),
-        "u_nom": np.asarray([g(f"plant.nominal.{n}") for n in _INPUT_NAMES], float),
-    }
-
-
 def make_plant(params) -> ReformerPlant:
-    """The plant with ``plant.nodes`` nodes per stage in ``plant.layout``."""
-    return ReformerPlant(plant_params(params), int(params["plant.nodes"]), str(params["plant.layout"]))
+    """The plant with ``plant.nodes`` nodes per stage in ``plant.layout``, bound from its declared keys."""
+    return ReformerPlant(bind(ReformerPlant.parameters, params, "plant"), int(params["plant.nodes"]),
+                         str(params["plant.layout"]))
+
+
+GAIN_KEYS = ("controller.kp1", "controller.ki1", "controller.kp2", "controller.ki2")
 
 
 def gains(params, structure: int | None = None) -> tuple[float, float, float, float]:
-    """``(kp1, ki1, kp2, ki2)``: the overridden ``controller.*`` keys, else Table 3's row of ``structure``."""
+    """``(kp1, ki1, kp2, ki2)`` by ``controller.gain_source``: Table 3's row of ``structure`` (default
+    ``controller.structure``) for ``"table3"``, the ``controller.kp1 .. ki2`` keys for ``"explicit"``."""
     s = int(params["controller.structure"]) if structure is None else int(structure)
-    row = list(params["controller.table3"][s - 1])
-    keys = ("controller.kp1", "controller.ki1", "controller.kp2", "controller.ki2")
-    return tuple(
-        float(params[k]) if params.parameter(k).tag == "user" else float(row[i]) for i, k in enumerate(keys)
-    )
+    source = params["controller.gain_source"]
+    if source == "explicit":
+        return tuple(float(params[k]) for k in GAIN_KEYS)
+    if source != "table3":
+        raise ParameterError("controller.gain_source", source, "one of 'table3', 'explicit'")
+    return tuple(float(x) for x in params["controller.table3"][s - 1])
 
 
 def limits(params, name: str) -> tuple[float, float]:
@@ -135,7 +131,7 @@ def make_controller(params, structure: int | None = None, gain_values=None) -> D
 def nominal_outputs(plant) -> tuple[float, float]:
     """``(F_H2, F_CO)`` of the plant's nominal steady state [mol/s]."""
     p = plant.params
-    y = plant.g(0.0, plant.initial_state(p), p["u_nom"], p)
+    y = plant.g(0.0, plant.initial_state(p), plant.nominal_inputs(p), p)
     return float(y[0]), float(y[1])
 
 
@@ -162,7 +158,15 @@ def build(params) -> System:
     overview = ("F_H2 [mol/s]", "F_H2 setpoint [-]", "F_CO [mol/s]", "F_CO setpoint [-]") + tuple(
         f"{n} [{'mol/s' if n.startswith('F') else 'K'}]" for n in STRUCTURES[s]
     )
-    return System(plant, (ctrl,), signals, overview=overview, summarize=_summary)
+    return System(plant, (ctrl,), signals, overview=overview, summarize=_summary, binding=binding(params, ctrl))
+
+
+def binding(params, ctrl) -> Binding:
+    """The explicit gains → the controller's loops (tree 1); nothing with ``gain_source = "table3"`` (the row
+    is chosen by the structure) and no plant key (module docstring: the default signals depend on them)."""
+    if params["controller.gain_source"] != "explicit":
+        return Binding({})
+    return Binding.of([(1, (), "controller", ctrl.parameters)])
 
 
 def _summary(traj) -> dict:

@@ -4,6 +4,8 @@ Modules: :mod:`.thermo` (Cp, h, s, ΔH, K), :mod:`.kinetics` (rate laws), :mod:`
 :mod:`.layout` (state layouts 285/360), :mod:`.reactor` (the plant), :mod:`.steady_state` (node marching).
 """
 
+from .parameters import PARAMETERS as PARAMETERS
+from .parameters import nominal_inputs as nominal_inputs
 from .reactor import INPUTS as INPUTS
 from .reactor import OUTPUTS as OUTPUTS
 from .reactor import ReformerPlant as ReformerPlant

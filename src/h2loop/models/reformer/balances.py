@@ -42,7 +42,9 @@ def node_balances(F, T, F_up, T_up, dz, T_F, k_ref, E, p):
     k_ref, E : array (..., 4) or (4,)
         The stage's rate constants at ``T_ref`` and activation energies [J/mol].
     p : dict
-        Plant parameters (``P, R, D, eps, rho_b, c_s, f_solid, U, T_ref``).
+        Plant parameters (:data:`~.parameters.PARAMETERS`: ``pressure``, ``gas_constant``, ``tube_diameter``,
+        ``open_fraction``, ``bulk_density``, ``solid_heat_capacity``, ``solid_fraction``, ``wall_heat_transfer``,
+        ``T_ref``).
 
     Returns
     -------
@@ -55,7 +57,7 @@ def node_balances(F, T, F_up, T_up, dz, T_F, k_ref, E, p):
     C_hat : array (...)
         Volumetric heat capacity [J m⁻³ K⁻¹].
     """
-    P, R, D = p["P"], p["R"], p["D"]
+    P, R, D = p["pressure"], p["gas_constant"], p["tube_diameter"]
     A = jnp.pi * D**2 / 4.0
     Fp = jnp.where(F < 0, 0.0, F)
     Ftot = jnp.sum(Fp, axis=-1)
@@ -68,7 +70,9 @@ def node_balances(F, T, F_up, T_up, dz, T_F, k_ref, E, p):
     cpv = cp(Tc)
     flux = jnp.sum(F * cpv, axis=-1) / A
     heat = jnp.sum(-reaction_enthalpy(Tc) * r, axis=-1)
-    b_T = -flux * (T - T_up) / dz + heat + p["U"] * (4.0 / D) * (T_F - T)
-    v = Ftot * R * T / P / (p["eps"] * A)
-    C_hat = p["eps"] * (P / (R * Tc)) * (jnp.sum(y * cpv, axis=-1) - R) + p["f_solid"] * p["rho_b"] * p["c_s"]
+    b_T = -flux * (T - T_up) / dz + heat + p["wall_heat_transfer"] * (4.0 / D) * (T_F - T)
+    eps = p["open_fraction"]
+    v = Ftot * R * T / P / (eps * A)
+    solid = p["solid_fraction"] * p["bulk_density"] * p["solid_heat_capacity"]
+    C_hat = eps * (P / (R * Tc)) * (jnp.sum(y * cpv, axis=-1) - R) + solid
     return b_F, b_T, v, C_hat

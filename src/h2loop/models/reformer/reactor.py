@@ -29,6 +29,7 @@ from ...core.plant import AbstractPlant
 from ...core.variable import variables
 from . import layout as lay
 from .balances import node_balances
+from .parameters import PARAMETERS, SHAPES, nominal_inputs, stage_constants
 
 __all__ = ["ReformerPlant", "INPUTS", "OUTPUTS", "PARAM_KEYS"]
 
@@ -52,11 +53,17 @@ OUTPUTS = variables(
     ("H2 yield", "-", "mol H2 per mol ethanol fed"),
 )
 
-PARAM_KEYS = ("P", "R", "D", "L", "eps", "rho_b", "c_s", "f_solid", "U", "T_ref", "k_ref", "E", "u_nom")
-"""Keys of the parameter pytree: pressure [Pa], gas constant [J/mol/K], tube diameter [m], stage lengths (3,)
-[m], open fraction ε [-], monolith bulk density [kg/m³], solid heat capacity [J/kg/K], solid fraction of the
-heat capacity [-], wall heat-transfer coefficient [W/m²/K], Arrhenius centring [K], rate constants at T_ref
-(3 stages × 4 reactions), activation energies (3 × 4) [J/mol], nominal inputs (6,)."""
+PARAM_KEYS = tuple(q.name for q in PARAMETERS)
+"""The declared keys (relative to ``plant.``) of the parameter pytree (:mod:`.parameters`)."""
+
+
+def _leaf(params, q):
+    node = params
+    for part in q.where:
+        if not isinstance(node, dict) or part not in node:
+            raise ParameterError(f"params[{q.name!r}]", None, "the declared parameters " + ", ".join(PARAM_KEYS))
+        node = node[part]
+    return node
 
 
 class ReformerPlant(AbstractPlant):
@@ -65,8 +72,8 @@ class ReformerPlant(AbstractPlant):
     Parameters
     ----------
     params : dict
-        The numbers, keys :data:`PARAM_KEYS` (see :func:`h2loop.systems.reformer.plant_params` for the
-        ``garcia2012`` values).
+        The declared parameters (:data:`~.parameters.PARAMETERS`) as a nested pytree, e.g.
+        ``h2loop.core.declare.bind(ReformerPlant.parameters, params.load("garcia2012"), "plant")``.
     nodes : int
         Nodes per stage N (>= 2; 15 in the seed).
     layout : {"285", "360"}
@@ -80,19 +87,23 @@ class ReformerPlant(AbstractPlant):
     inputs: tuple = eqx.field(static=True, default=INPUTS)
     outputs: tuple = eqx.field(static=True, default=OUTPUTS)
 
+    parameters = PARAMETERS
+
     def __init__(self, params, nodes=15, layout="285"):
         if layout not in lay.LAYOUTS:
             raise ParameterError("plant.layout", layout, "one of " + ", ".join(repr(x) for x in lay.LAYOUTS))
         if isinstance(nodes, bool) or not isinstance(nodes, int) or not 2 <= nodes <= 1000:
             raise ParameterError("plant.nodes", nodes, "an integer in [2, 1000]")
-        missing = set(PARAM_KEYS) - set(params)
-        if missing:
-            raise ParameterError("params", sorted(params), f"a dict with the keys {', '.join(PARAM_KEYS)}")
-        shapes = {"L": (3,), "k_ref": (3, 4), "E": (3, 4), "u_nom": (6,)}
-        p = {k: jnp.asarray(params[k], dtype=float) for k in PARAM_KEYS}
-        for k, shp in shapes.items():
-            if p[k].shape != shp:
-                raise ParameterError(f"params[{k!r}]", params[k], f"an array of shape {shp}")
+        p: dict = {}
+        for q in PARAMETERS:
+            value = jnp.asarray(_leaf(params, q), dtype=float)
+            if value.shape != SHAPES.get(q.name, ()):
+                raise ParameterError(f"params[{q.name!r}]", np.asarray(value).tolist(),
+                                     f"an array of shape {SHAPES.get(q.name, ())}")
+            node = p
+            for part in q.where[:-1]:
+                node = node.setdefault(part, {})
+            node[q.where[-1]] = value
         self.params = p
         self.nodes, self.layout = nodes, layout
         self.states = variables(*lay.state_names(layout, nodes))
@@ -112,9 +123,10 @@ class ReformerPlant(AbstractPlant):
         feed = jnp.stack([u[0], zero, u[1], zero, zero, zero, zero])
         F_up = jnp.concatenate([feed[None, :], F[:-1]], axis=0)
         T_up = jnp.concatenate([jnp.reshape(u[2], (1,)), T[:-1]])
-        dz = (p["L"] / N)[stage]
+        L, k_ref, E = stage_constants(p)
+        dz = (L / N)[stage]
         T_F = u[3:6][stage]
-        bF, bT, v, C = node_balances(F, T, F_up, T_up, dz, T_F, p["k_ref"][stage], p["E"][stage], p)
+        bF, bT, v, C = node_balances(F, T, F_up, T_up, dz, T_F, k_ref[stage], E[stage], p)
         dZ = jnp.concatenate([v[:, None] * bF, (bT / C)[:, None]], axis=1)
         return dZ.reshape(3, N, 8)
 
@@ -128,10 +140,14 @@ class ReformerPlant(AbstractPlant):
         return jnp.stack([o[3], o[4], o[5], o[6], o[2], o[0], o[1], o[7], o[3] / u[0]])
 
     def initial_state(self, p):
-        """The steady state at the nominal inputs ``p["u_nom"]`` (node marching, :mod:`.steady_state`)."""
+        """The steady state at the nominal inputs (node marching, :mod:`.steady_state`)."""
         from .steady_state import steady_state
 
-        return steady_state(self, p["u_nom"], p)
+        return steady_state(self, nominal_inputs(p), p)
+
+    def nominal_inputs(self, p=None):
+        """The nominal inputs (6,) of ``p`` (default ``self.params``), in the order of :data:`INPUTS`."""
+        return nominal_inputs(self.params if p is None else p)
 
     # -- structure ----------------------------------------------------------------------------------------
     def block_structure(self):

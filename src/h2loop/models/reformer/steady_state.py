@@ -19,6 +19,7 @@ import numpy as np
 
 from . import layout as lay
 from .balances import node_balances
+from .parameters import stage_constants
 from .thermo import cp
 
 __all__ = ["steady_state", "march", "NEWTON_MAX_ITER", "NEWTON_TOL"]
@@ -32,7 +33,7 @@ def _node_residual(z, up, dz, T_F, k_ref, E, p, fscale):
     F, T = z[:7] * fscale, z[7]
     F_up, T_up = up[:7] * fscale, up[7]
     bF, bT, _, _ = node_balances(F, T, F_up, T_up, dz, T_F, k_ref, E, p)
-    A = jnp.pi * p["D"] ** 2 / 4.0
+    A = jnp.pi * p["tube_diameter"] ** 2 / 4.0
     cflux = jnp.sum(jnp.abs(F) * cp(jnp.clip(T, 400.0, 900.0)))
     return jnp.concatenate([bF * dz / fscale, jnp.reshape(bT * dz * A / cflux / T_SCALE, (1,))])
 
@@ -64,7 +65,7 @@ def march(u, p, nodes: int):
     u : array (6,)
         Inputs (F_E, F_W, T_in, T_F1, T_F2, T_F3) in SI units.
     p : dict
-        Plant parameters (:data:`~.reactor.PARAM_KEYS`).
+        Plant parameters (the declared pytree, :data:`~.parameters.PARAMETERS`).
     nodes : int
         Nodes per stage.
 
@@ -81,7 +82,8 @@ def march(u, p, nodes: int):
     fscale = u[0] + u[1]
     up = jnp.concatenate([jnp.stack([u[0], 0.0, u[1], 0.0, 0.0, 0.0, 0.0]) / fscale, u[2:3]])
     stage = np.repeat(np.arange(3), nodes)  # the 3N nodes form one chain; constants per node
-    xs = ((p["L"] / nodes)[stage], u[3:6][stage], p["k_ref"][stage], p["E"][stage])
+    L, k_ref, E = stage_constants(p)
+    xs = ((L / nodes)[stage], u[3:6][stage], k_ref[stage], E[stage])
 
     def step(z_up, c):
         z, r, i = _solve_node(z_up, *c, p, fscale)
@@ -101,6 +103,6 @@ def steady_state(plant, u, p=None):
     ``garcia2012`` nominal point).
     """
     p = plant.params if p is None else p
-    p = {k: jnp.asarray(v, dtype=float) for k, v in p.items()}
+    p = jax.tree_util.tree_map(lambda v: jnp.asarray(v, dtype=float), p)
     X, _, _ = march(jnp.asarray(u, dtype=float), p, plant.nodes)
     return lay.pack(X, plant.layout)
