@@ -7,7 +7,7 @@ Format::
     [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
     cells = 40
     [signals.grade]                # replaces the system's default signal of that name
-    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear
+    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear | table (a file column)
     times = [0.0, 40.0, 80.0]
     values = [0.0, 0.017, 0.026]
     [initial]                      # initial states by name
@@ -17,6 +17,10 @@ Format::
     solver = "rk4"                 # rk4 | tsit5 | dopri5 | kvaerno5
     step = 0.001
     log_interval = 0.01
+    [[simulation.groups]]          # multirate (composite plants): these components with their own solver
+    components = ["reformer"]
+    solver = "rosenbrock"
+    rtol = 1e-6
 
 ``--set KEY=VALUE`` overrides any key with the same validation (``plant.stack.cells=30``,
 ``simulation.duration=60``, ``signals.grade.values=[0,0.01,0.02]``). A mistyped key gets a close-match
@@ -27,6 +31,8 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
+import reprlib
 import tomllib
 from pathlib import Path
 from typing import Literal
@@ -38,6 +44,7 @@ from ..core.errors import ParameterError, ScenarioError, UnknownNameError
 from ..core.parameters import ParameterSet
 from ..core.scenario import SOLVERS, Scenario, SolverOptions
 from ..core.signal import Constant, PiecewiseLinear, Ramp, Step, Steps
+from ..core.tomlfile import check_depth, read_toml
 
 __all__ = ["ScenarioSpec", "load_scenario", "parse_overrides", "apply_overrides", "flatten"]
 
@@ -48,8 +55,19 @@ class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid", strict=True)
 
 
+class GroupSection(_Strict):
+    """``[[simulation.groups]]``: components of a composite advanced by their own solver (multirate)."""
+
+    components: list[str] = pydantic.Field(min_length=1)
+    solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
+    step: float = pydantic.Field(1e-3, gt=0, le=1e4)
+    rtol: float = pydantic.Field(1e-8, gt=0, le=1)
+    atol: float = pydantic.Field(1e-10, gt=0, le=1)
+    max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
+
+
 class SimulationSection(_Strict):
-    """``[simulation]``: duration, solver, tolerances and logging."""
+    """``[simulation]``: duration, solver, tolerances and logging; ``[[simulation.groups]]`` for multirate."""
 
     duration: float = pydantic.Field(gt=0, le=1e9)
     solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
@@ -58,6 +76,7 @@ class SimulationSection(_Strict):
     atol: float = pydantic.Field(1e-10, gt=0, le=1)
     max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
     log_interval: float | None = pydantic.Field(None, gt=0)
+    groups: list[GroupSection] = []
 
 
 class SignalSection(_Strict):
@@ -76,6 +95,9 @@ class SignalSection(_Strict):
     stop: float | None = None
 
 
+SIGNAL_LIMIT = 1e12
+"""Largest magnitude of a number in a signal table (SI units): beyond it a run or its figure overflows."""
+
 _NEEDS = {"constant": ("value",), "step": ("time", "before", "after"), "steps": ("times", "values"),
           "ramp": ("start", "slope"), "piecewise_linear": ("times", "values")}
 
@@ -89,6 +111,7 @@ def _signal(name, s: SignalSection):
     if extra:
         raise ScenarioError(f"signals.{name}: kind {s.kind!r} does not take {sorted(extra)}; it takes "
                             + ", ".join(sorted(allowed - {'kind'})))
+    _check_signal_numbers(name, s)
     try:
         if s.kind == "constant":
             return Constant(s.value)
@@ -100,6 +123,18 @@ def _signal(name, s: SignalSection):
         return cls(s.times, s.values)
     except ParameterError as e:
         raise ParameterError(f"signals.{name}.{e.name}", e.value, e.valid) from None
+
+
+def _check_signal_numbers(name, s: SignalSection):
+    """Every number of a signal finite and within :data:`SIGNAL_LIMIT`; a ramp's stop not before its start."""
+    for field in ("value", "time", "before", "after", "times", "values", "start", "slope", "initial", "stop"):
+        v = getattr(s, field)
+        for i, x in enumerate(v if isinstance(v, list) else [v]):
+            if x is not None and not (math.isfinite(x) and abs(x) <= SIGNAL_LIMIT):
+                key = f"signals.{name}.{field}" + (f"[{i}]" if isinstance(v, list) else "")
+                raise ParameterError(key, x, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
+    if s.kind == "ramp" and s.stop is not None and s.start is not None and s.stop < s.start:
+        raise ParameterError(f"signals.{name}.stop", s.stop, f">= its start ({s.start:g} s)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -178,27 +213,34 @@ def _pydantic_error(section: str, e: pydantic.ValidationError, model) -> Scenari
             rng.append(f"{sym} {ctx[op]}")
     if rng:
         return ParameterError(key, value, " and ".join(rng))
+    if err["type"] in ("float_type", "int_type", "float_parsing", "int_parsing"):
+        return ScenarioError(f"{key} = {value!r} is not a number")
     if "expected" in ctx:
         return ParameterError(key, value, f"one of {ctx['expected']}")
     return ScenarioError(f"{key} = {value!r}: {err['msg']}")
 
 
+_TABLES = {"plant": "[plant.stack]", "controller": "[controller]", "signals": "[signals.NAME]",
+           "initial": "[initial] with 'STATE = value' lines", "simulation": "[simulation] with 'duration = 10.0'"}
+
+
+def _check_number_given(p, key, value):
+    """A string for a numeric parameter (``--set kp=abc``) is reported as not a number, not as out of range."""
+    numeric = p.choices is None and not isinstance(p.value, bool | str)
+    if numeric and isinstance(value, str):
+        raise ScenarioError(f"{key} = {value!r} is not a number: valid is {p.valid}")
+
+
 def load_scenario(path, overrides: dict | None = None) -> ScenarioSpec:
     """Read and completely validate a scenario file (plus ``--set`` overrides)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {e.strerror}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(f"{path.name} is not valid TOML: {e}") from None
-    return scenario_from_dict(apply_overrides(data, overrides or {}), source=text, name=path.name)
+    data, text = read_toml(path, "scenario file")
+    return scenario_from_dict(apply_overrides(data, overrides or {}), source=text, name=path.name, base=path.parent)
 
 
-def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> ScenarioSpec:
-    """Validate the parsed contents of a scenario file."""
+def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", base=None) -> ScenarioSpec:
+    """Validate the parsed contents of a scenario file (``base``: its folder, for files it names)."""
+    check_depth(data, name)
     for key in data:
         if key not in _TOP:
             raise UnknownNameError("top-level key", key, _TOP)
@@ -208,15 +250,16 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
     if not isinstance(data["params"], str):
         raise ParameterError("params", data["params"], "the name of a parameter set")
     ps = param_registry.load(data["params"])
+    for section, example in _TABLES.items():
+        if section in data and not isinstance(data[section], dict):
+            raise ScenarioError(f"{name}: {section} = {reprlib.repr(data[section])} must be a table, e.g. {example}")
     overrides = {}
     for section in ("plant", "controller"):
-        sec = data.get(section, {})
-        if not isinstance(sec, dict):
-            raise ScenarioError(f"{section} must be a table, e.g. [{section}.stack]")
-        for key, value in flatten(sec, section):
+        for key, value in flatten(data.get(section, {}), section):
             if key not in ps.parameters:
                 close = difflib.get_close_matches(key, list(ps.keys()), n=3, cutoff=0.6)
                 raise UnknownNameError(f"parameter of set {ps.name!r}", key, close or ps.keys())
+            _check_number_given(ps.parameters[key], key, value)
             overrides[key] = value
     ps = ps.with_overrides(overrides)
 
@@ -231,15 +274,22 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario") -> 
     for sig_name, body in (data.get("signals") or {}).items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
+        if body.get("kind") == "table":  # a column of a CSV/Parquet file (io/table_signal.py)
+            from .table_signal import table_signal
+
+            signals[sig_name] = table_signal(sig_name, body, base)
+            continue
         try:
             signals[sig_name] = _signal(sig_name, SignalSection.model_validate(body))
         except pydantic.ValidationError as e:
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
     initial = data.get("initial") or {}
     for k, v in initial.items():
-        if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ParameterError(f"initial.{k}", v, "a number")
-    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise ParameterError(f"initial.{k}", v, "a finite number")
+    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
+                   for g in s.groups)
+    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
     scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
     desc = data.get("description", "")
     return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source)
