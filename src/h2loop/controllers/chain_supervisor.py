@@ -82,9 +82,10 @@ class ChainSupervisor(AbstractController):
         return (self.outer.init(p["outer"]), self.inner.init(p["inner"]))
 
     def initial_output(self, p):
-        u0 = p["inner"]["u0"]
+        inner = p["inner"]
         return {"air to PrOx": p["initial"]["air"], "purge opening": p["initial"]["purge"],
-                "H2 setpoint": p["outer"]["u0"][0], "ethanol feed": u0[0], "water feed": u0[1],
+                "H2 setpoint": p["outer"]["loop1"]["u0"], "ethanol feed": inner["loop1"]["u0"],
+                "water feed": inner["loop2"]["u0"],
                 "PAS derate": jnp.ones(())}
 
     def step(self, t, y, r, state, p):
@@ -101,10 +102,10 @@ class ChainSupervisor(AbstractController):
         purge = jnp.minimum(jnp.maximum(u_ratio, u_rel), 1.0)
         ref, s_outer = self.outer.step(t, y, {"pressure setpoint": p["p_set"]}, state[0], p["outer"])
         h2_ref = ref["H2 setpoint"]
-        u0 = p["inner"]["u0"]
-        e_ff = h2_ref * (u0[0] / p["outer"]["u0"][0])  # F_H2,ref / Y_0, Y_0 = F_H2,0 / F_E,0
-        w_ff = e_ff * (u0[1] / u0[0])
-        inner_p = {**p["inner"], "u0": jnp.stack([e_ff, w_ff])}
+        e0, w0 = p["inner"]["loop1"]["u0"], p["inner"]["loop2"]["u0"]
+        e_ff = h2_ref * (e0 / p["outer"]["loop1"]["u0"])  # F_H2,ref / Y_0, Y_0 = F_H2,0 / F_E,0
+        w_ff = e_ff * (w0 / e0)
+        inner_p = {"loop1": {**p["inner"]["loop1"], "u0": e_ff}, "loop2": {**p["inner"]["loop2"], "u0": w_ff}}
         bus = {"H2 setpoint": h2_ref, "CO setpoint": p["co_ratio"] * h2}
         u, s_inner = self.inner.step(t, y, bus, state[1], inner_p)
         p_min, p_low = p["derate"][0], p["derate"][1]

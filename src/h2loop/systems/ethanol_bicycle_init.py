@@ -24,27 +24,12 @@ from ..models.reformer_bundle import ReformerBundle
 from ..models.streams import CO, H2, H2O, INERT
 from .reformer import make_plant
 
-__all__ = ["reformer_keys", "tube", "steady_chain"]
-
-
-class reformer_keys:  # noqa: N801 - a read-only view, used like a mapping
-    """The ``plant.reformer.*`` keys of a chain set seen as the ``plant.*`` keys of ``garcia2012``."""
-
-    def __init__(self, params):
-        self._p = params
-
-    def __getitem__(self, key):
-        return self._p["plant.reformer." + key[len("plant."):]] if key.startswith("plant.") else self._p[key]
+__all__ = ["tube", "steady_chain"]
 
 
 def tube(params):
     """One reformer tube (:class:`~h2loop.models.reformer.ReformerPlant`) of the chain's ``plant.reformer.*``."""
-    return make_plant(reformer_keys(params))
-
-
-def _u_nom(params):
-    k = reformer_keys(params)
-    return np.array([k[f"plant.nominal.{n}"] for n in ("F_E", "F_W", "T_in", "T_F1", "T_F2", "T_F3")])
+    return make_plant(params, "plant.reformer")
 
 
 def _outlet(plant, sigma, u):
@@ -73,7 +58,7 @@ def _key(params):
 def _steady_chain(params) -> dict:
     plant = tube(params)
     sigma = float(params["plant.reformer.scale"])
-    u_nom = _u_nom(params)
+    u_nom = np.asarray(plant.nominal_inputs())
     lam, y_o2 = params["controller.prox.lambda"], params["plant.prox.air_oxygen_fraction"]
     x_ref, c0 = params["controller.purge.h2_fraction"], params["controller.stack_h2"]
     r_co, p_set = params["controller.reformer.co_ratio"], params["controller.buffer.pressure_setpoint"]

@@ -24,9 +24,9 @@ def hold_up_atoms(bundle, x_rows, p=None) -> np.ndarray:
     """C, H, O atoms [mol] held as gas in the bundle at each state row ``x_rows`` (n, n_states)."""
     p = bundle.params if p is None else p
     tp = p["tube"]
-    area = jnp.pi * tp["D"] ** 2 / 4.0
+    area = jnp.pi * tp["tube_diameter"] ** 2 / 4.0
     n_nodes = bundle.tube.nodes
-    dz = (tp["L"] / n_nodes)[:, None]
+    dz = (tp["stage_length"] / n_nodes)[:, None]
     count = np.ones((3, 1, 7))
     if bundle.tube.layout == "285":
         count[2, :, 0:2] = 0.0  # the S3 passthrough is not held
@@ -34,8 +34,8 @@ def hold_up_atoms(bundle, x_rows, p=None) -> np.ndarray:
     def one(x):
         X = bundle.tube.stage_arrays(x)
         F, T = X[..., :7], X[..., 7]
-        q = jnp.sum(jnp.maximum(F, 0.0), axis=-1) * tp["R"] * T / tp["P"]
-        n = p["scale"] * jnp.sum(count * F * (tp["eps"] * area * dz / q)[..., None], axis=(0, 1))
+        q = jnp.sum(jnp.maximum(F, 0.0), axis=-1) * tp["gas_constant"] * T / tp["pressure"]
+        n = p["scale"] * jnp.sum(count * F * (tp["open_fraction"] * area * dz / q)[..., None], axis=(0, 1))
         return n @ jnp.asarray(TUBE_ATOMS).T
 
     return np.asarray(jax.vmap(one)(jnp.asarray(x_rows)))

@@ -78,10 +78,11 @@ SETPOINT_SCENARIOS = {
 _INPUT_NAMES = tuple(v.name for v in INPUTS)
 
 
-def make_plant(params) -> ReformerPlant:
-    """The plant with ``plant.nodes`` nodes per stage in ``plant.layout``, bound from its declared keys."""
-    return ReformerPlant(bind(ReformerPlant.parameters, params, "plant"), int(params["plant.nodes"]),
-                         str(params["plant.layout"]))
+def make_plant(params, prefix: str = "plant") -> ReformerPlant:
+    """The plant with ``<prefix>.nodes`` nodes per stage in ``<prefix>.layout``, bound from its declared keys
+    under ``prefix`` (``"plant"`` in ``garcia2012``, ``"plant.reformer"`` in the chain's set)."""
+    return ReformerPlant(bind(ReformerPlant.parameters, params, prefix), int(params[f"{prefix}.nodes"]),
+                         str(params[f"{prefix}.layout"]))
 
 
 GAIN_KEYS = ("controller.kp1", "controller.ki1", "controller.kp2", "controller.ki2")
