@@ -173,11 +173,15 @@ def parse_overrides(items) -> dict:
 
 
 def apply_overrides(data: dict, overrides: dict) -> dict:
-    """Set dotted ``overrides`` into the nested file ``data`` (a copy)."""
+    """Set dotted ``overrides`` into the nested file ``data`` (a copy).
+
+    A table value is merged leaf by leaf (``{"simulation": {"duration": 5}}`` sets the duration and keeps the
+    step and the log interval), as a dotted key would be: an override never drops a key it does not name.
+    """
     import copy
 
     data = copy.deepcopy(data)
-    for key, value in overrides.items():
+    for key, value in flatten(overrides):
         parts = key.split(".")
         node = data
         for p in parts[:-1]:
