@@ -11,12 +11,9 @@ __all__ = ["heatmap", "parallel_coordinates"]
 
 
 def _plt():
-    import matplotlib
+    from . import headless
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return headless
 
 
 def _save(plt, fig, path):

@@ -3,13 +3,10 @@
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..io.atomic import atomic_path  # noqa: E402
+from ..io.atomic import atomic_path
+from ..plot import headless as plt
 
 __all__ = ["outputs_figure", "inputs_figure", "op_figure", "FIGURES", "declared_figures"]
 

@@ -46,12 +46,9 @@ def declared_figures(quick: bool = False) -> dict:
 
 
 def _plt():
-    import matplotlib
+    from ..plot import headless
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return headless
 
 
 def _save(fig, path) -> Path:

@@ -34,10 +34,7 @@ def declared_figures(quick: bool = False) -> dict:
 
 def figure_profiles(trajs, tests, title, path):
     """Speed, cumulative energy and cumulative ISE profiles (the layout of the paper's Fig. 5-7)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..plot import headless as plt
 
     fig, axes = plt.subplots(len(tests), 3, figsize=(12, 3.2 * len(tests)), squeeze=False)
     for row, test in zip(axes, tests, strict=False):

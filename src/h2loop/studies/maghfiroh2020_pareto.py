@@ -92,10 +92,7 @@ def sweep(systems, scenario, reference, n_pid=8, n_lqr=8, n_fuzzy=6) -> dict:
 
 def plot_front(result: dict, published_points: dict, path):
     """Scatter of all designs per family, the joint Pareto front, and the shipped designs."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..plot import headless as plt
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     colors = {"pid": "tab:blue", "lqr": "tab:green", "fuzzy_pid": "tab:orange"}
