@@ -20,7 +20,7 @@ def ratio(num: str, den: str) -> str:
     """``num / den`` (``-`` for a dimensionless side)."""
     if den in _NONE:
         return "-" if num in _NONE else num
-    return f"1/{den}" if num in _NONE else f"{num}/{_group(den)}"
+    return f"1/{_group(den)}" if num in _NONE else f"{num}/{_group(den)}"
 
 
 def per_second(num: str, den: str) -> str:
