@@ -129,6 +129,9 @@ class DecentralizedPI(AbstractController):
         zero = jnp.zeros(len(names))
         return out | {"kd": zero, "tf": zero, "tt": zero + 1.0}
 
+    def tracks(self) -> dict:
+        return dict(zip(self.references, self.measurements, strict=True))
+
     def init(self, p):
         n = len(self.outputs)
         z = jnp.zeros(n)

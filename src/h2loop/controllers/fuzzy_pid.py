@@ -133,6 +133,9 @@ class FuzzyPID(AbstractController):
                            Param("kd", "s"), Param("e_scale", ratio(y, "-")), Param("p_scale", ratio(power_unit, "-")),
                            Param("tf", "s"), Param("u_min", ratio(u, "-")), Param("u_max", ratio(u, "-")))
 
+    def tracks(self) -> dict:
+        return {self.reference: self.measurement}
+
     def init(self, p):
         z = jnp.zeros(())
         return (z, z, z, jnp.zeros((), dtype=bool))

@@ -204,6 +204,9 @@ class LQRTracking(AbstractController):
     def _prev_names(self):
         return tuple(n[:-5] for n in self.state_names if n.endswith("@prev"))
 
+    def tracks(self) -> dict:
+        return {self.reference: self.measurement}
+
     def init(self, p):
         return {"z": jnp.zeros(()), "prev": jnp.zeros((len(self._prev_names()),)),
                 "started": jnp.zeros((), dtype=bool)}

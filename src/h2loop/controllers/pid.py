@@ -138,6 +138,9 @@ class PID(AbstractController):
         self.form, self.antiwindup = form, antiwindup
         self.parameters = pid_parameters(self.outputs[0].unit, measurement_unit, form)
 
+    def tracks(self) -> dict:
+        return {self.reference: self.measurement}
+
     def init(self, p):
         z = jnp.zeros(())
         return (z, z, z, jnp.zeros((), dtype=bool))

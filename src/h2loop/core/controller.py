@@ -42,6 +42,11 @@ class AbstractController(eqx.Module):
         """The outputs held before the first tick (what the plant sees at t = 0⁻). Default: zeros."""
         return {v.name: jnp.zeros(()) for v in self.outputs}
 
+    def tracks(self) -> dict:
+        """``{reference signal: measurement}``: the signals this controller compares with a measurement, so a
+        reference takes the measurement's unit (:mod:`h2loop.core.signal_units`). Default: none."""
+        return {}
+
 
 def read(y: dict, r: dict, name: str):
     """The signal ``name`` from the measurements ``y``, else from the bus ``r`` (signals, upstream outputs).

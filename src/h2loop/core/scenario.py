@@ -83,6 +83,9 @@ class Scenario:
         Interval of the logged samples [s]; a whole multiple of the base tick. ``None``: every tick.
     tick : float or None
         Base tick when no controller sets one [s]. Default: ``log_interval`` or ``duration / 1000``.
+    units : mapping of str to str
+        Declared units of signals by name; a signal without one takes the unit of what it feeds
+        (:mod:`h2loop.core.signal_units`), and a declared unit must equal that.
     """
 
     duration: float
@@ -91,6 +94,7 @@ class Scenario:
     solver: SolverOptions = dataclasses.field(default_factory=SolverOptions)
     log_interval: float | None = None
     tick: float | None = None
+    units: Mapping[str, str] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         if not (isinstance(self.duration, int | float) and 0 < self.duration <= 1e9):

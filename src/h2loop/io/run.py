@@ -59,7 +59,9 @@ def run_spec(spec: ScenarioSpec):
 
 
 def _check_signals(system, scenario: Scenario):
+    """Every signal is one of the system's or a plant input, and in the unit of what it feeds."""
     from ..core.errors import UnknownNameError
+    from ..core.signal_units import signal_units
 
     inputs = {v.name for v in system.plant.inputs}
     known = set(system.signals) | inputs
@@ -67,6 +69,7 @@ def _check_signals(system, scenario: Scenario):
         if name not in known:
             raise UnknownNameError(f"signal of system {type(system.plant).__name__} (signals.{name})", name,
                                    known)
+    signal_units(system.plant, system.controllers, scenario.signals, scenario.units)
 
 
 def write_run(out_dir, system, traj, summary) -> dict:

@@ -25,11 +25,16 @@ import numpy as np
 from ..core.errors import ScenarioError
 from ..core.signal import PiecewiseLinear, Steps
 
-__all__ = ["table_signal", "read_table", "FIELDS"]
+__all__ = ["column_unit", "table_signal", "read_table", "FIELDS"]
 
 FIELDS = ("kind", "file", "column", "time_column", "interpolation", "unit")
 _UNIT = re.compile(r"\[([^\]]*)\]\s*$")
 
+
+
+def column_unit(column: str) -> str:
+    """The unit in a column label (``"grade [-]"`` → ``"-"``); ``table_signal`` has checked it is there."""
+    return _UNIT.search(column)[1]
 
 def read_table(path: Path, columns) -> dict:
     """The named columns of a CSV or Parquet file as float arrays; errors name the file and the column."""

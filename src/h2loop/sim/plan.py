@@ -10,6 +10,7 @@ import math
 
 from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario, ratio
+from ..core.signal_units import signal_label, signal_units
 
 __all__ = ["Plan", "make_plan"]
 
@@ -93,9 +94,10 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
                 cols.append(v.label)
                 extra_keys.append(v.name)
                 seen.add(v.label)
+    units = signal_units(plant, controllers, signal_names, scenario.units)
     for name in signal_names:
         if name not in input_names and name not in written:
-            label = name if "[" in name else f"{name} [-]"
+            label = signal_label(name, units[name])
             if label not in seen:
                 cols.append(label)
                 extra_keys.append(name)

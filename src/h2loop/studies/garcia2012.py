@@ -79,7 +79,7 @@ def _disturbance_metrics(ctx, tr, s, times, duration):
         # deviation from the references, counted from its value when this step is applied (the previous
         # step may not have been rejected fully yet)
         dev = {
-            o: np.asarray(tr[f"{o} [mol/s]"])[m] / np.asarray(tr[f"{r} [-]"])[m] - 1
+            o: np.asarray(tr[f"{o} [mol/s]"])[m] / np.asarray(tr[ref.column(r)])[m] - 1
             for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True)
         }
         dev = {o: d - d[0] for o, d in dev.items()}

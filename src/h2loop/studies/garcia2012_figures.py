@@ -7,6 +7,7 @@ import numpy as np
 
 from ..io.atomic import atomic_path
 from ..plot import headless as plt
+from ..systems.reformer import column
 
 __all__ = ["outputs_figure", "inputs_figure", "op_figure", "FIGURES", "declared_figures"]
 
@@ -51,7 +52,7 @@ def outputs_figure(path, runs: dict, title: str):
         for ax, out, refn in zip(axes, ("F_H2", "F_CO"), ("F_H2 setpoint", "F_CO setpoint"), strict=True):
             ax.plot(tr.t, np.asarray(tr[f"{out} [mol/s]"]), ls, label=label)
             if k == 0:
-                ax.plot(tr.t, np.asarray(tr[f"{refn} [-]"]), "k:", lw=1, label="reference")
+                ax.plot(tr.t, np.asarray(tr[column(refn)]), "k:", lw=1, label="reference")
     axes[0].set_ylabel("F_H2 [mol/s]")
     axes[1].set_ylabel("F_CO [mol/s]")
     axes[1].set_xlabel("time [s]")
@@ -66,10 +67,9 @@ def inputs_figure(path, runs: dict, names, u_nom: dict, title: str):
     fig, axes = plt.subplots(len(names), 1, figsize=(7, 5), sharex=True)
     for k, (label, tr) in enumerate(runs.items()):
         for ax, n in zip(axes, names, strict=True):
-            unit = "mol/s" if n.startswith("F") else "K"
             ax.plot(
                 tr.t,
-                100 * (np.asarray(tr[f"{n} [{unit}]"]) / u_nom[n] - 1),
+                100 * (np.asarray(tr[column(n)]) / u_nom[n] - 1),
                 "-" if k == 0 else "--",
                 label=label,
             )

@@ -31,7 +31,8 @@ def _ov(x) -> str:
 
 def _gain_units(name: str) -> str:
     """Units of a loop's (Kp; Ki) when the input ``name`` drives a flow in mol/s (docs/studies/garcia2012.md §4)."""
-    u = "(mol/s)/(mol/s)" if name.startswith("F") else "K/(mol/s)"
+    unit = ref.unit(name)
+    u = f"({unit})/(mol/s)" if "/" in unit else f"{unit}/(mol/s)"
     return f"{u}; {u}/s"
 
 

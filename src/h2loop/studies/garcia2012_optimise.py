@@ -58,10 +58,10 @@ def cost(ctx, structure: int, gains, sc=None) -> float:
     t = tr.t
     J = 0.0
     for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True):
-        e = (np.asarray(tr[f"{o} [mol/s]"]) / np.asarray(tr[f"{r} [-]"]) - 1) / DELTA
+        e = (np.asarray(tr[f"{o} [mol/s]"]) / np.asarray(tr[ref.column(r)]) - 1) / DELTA
         J += ise_plus_effort(t, e, np.zeros_like(e))
     for n in ref.STRUCTURES[structure]:
-        u = np.asarray(tr[f"{n} [{'mol/s' if n.startswith('F') else 'K'}]"])
+        u = np.asarray(tr[ref.column(n)])
         m = np.diff(u, prepend=u[0]) / (ctx.u0[runs.INPUT_NAMES.index(n)] * DELTA)
         J += ise_plus_effort(t, np.zeros_like(m), m, WEIGHT)
     return float(J) if np.isfinite(J) else _PENALTY

@@ -80,8 +80,9 @@ def reachability(ctx: Context, structure: int, d_h2: float, d_co: float, G=None,
     lo = np.array([a for a, _ in lim]) / ctx.u0[idx] - 1
     hi = np.array([b for _, b in lim]) / ctx.u0[idx] - 1
     pairs = list(zip(names, idx, strict=True))
-    phys_lo = np.array([-0.9 if n.startswith("F") else 400.0 / ctx.u0[i] - 1 for n, i in pairs])
-    phys_hi = np.array([2.0 if n.startswith("F") else 900.0 / ctx.u0[i] - 1 for n, i in pairs])
+    flow = [ref.unit(n) == "mol/s" for n in names]  # a flow, else a temperature [K]
+    phys_lo = np.array([-0.9 if f else 400.0 / ctx.u0[i] - 1 for f, (_, i) in zip(flow, pairs, strict=True)])
+    phys_hi = np.array([2.0 if f else 900.0 / ctx.u0[i] - 1 for f, (_, i) in zip(flow, pairs, strict=True)])
     z = np.zeros(2)  # relative moves of the two inputs
     ok = False
     eps = 1e-4
@@ -212,8 +213,8 @@ def change_metrics(
     t = tr.t
     m = (t >= t_change - 1e-9) & (t < t_end - 1e-9)  # up to the next change (exclusive)
     ys = [np.asarray(tr[f"{n} [mol/s]"])[m] for n in OUTPUT_NAMES]
-    rs = [np.asarray(tr[f"{n} [-]"])[m] for n in ref.REFERENCES]
-    r_before = float(np.asarray(tr[f"{ref.REFERENCES[which]} [-]"])[np.flatnonzero(t < t_change)[-1]])
+    rs = [np.asarray(tr[ref.column(n)])[m] for n in ref.REFERENCES]
+    r_before = float(np.asarray(tr[ref.column(ref.REFERENCES[which])])[np.flatnonzero(t < t_change)[-1]])
     r_after = float(rs[which][-1])
     rel = abs(r_after / r_before - 1)
     band = 0.02 * rel
@@ -231,8 +232,7 @@ def change_metrics(
     over = float(max(0.0, 100 * (np.max(d) - 1)))
     moves, sat = {}, {}
     for n in ref.STRUCTURES[structure]:
-        unit = "mol/s" if n.startswith("F") else "K"
-        u = np.asarray(tr[f"{n} [{unit}]"])[m]
+        u = np.asarray(tr[ref.column(n)])[m]
         i = INPUT_NAMES.index(n)
         moves[n] = float(100 * (u[-1] / u_nom[i] - 1))
         lo, hi = ref.limits(ctx.params, n)

@@ -37,7 +37,7 @@ from ..core.declare import Binding, bind
 from ..core.errors import ParameterError
 from ..core.signal import Constant, Steps
 from ..models.reformer import ReformerPlant
-from ..models.reformer.reactor import INPUTS
+from ..models.reformer.reactor import INPUTS, OUTPUTS
 from .base import System
 
 __all__ = [
@@ -51,6 +51,9 @@ __all__ = [
     "STRUCTURES",
     "SETPOINT_SCENARIOS",
     "REFERENCES",
+    "TRACKED",
+    "unit",
+    "column",
     "nominal_outputs",
 ]
 
@@ -76,6 +79,19 @@ SETPOINT_SCENARIOS = {
 """Published set-point changes per structure: (time [s], relative change) of each reference."""
 
 _INPUT_NAMES = tuple(v.name for v in INPUTS)
+_VARIABLES = {v.name: v for v in (*INPUTS, *OUTPUTS)}
+TRACKED = dict(zip(REFERENCES, ("F_H2", "F_CO"), strict=True))
+"""The output each set-point is compared with (its unit is the set-point's)."""
+
+
+def unit(name: str) -> str:
+    """The unit of a plant input or output, or of a set-point (that of the output it tracks)."""
+    return _VARIABLES[TRACKED.get(name, name)].unit
+
+
+def column(name: str) -> str:
+    """The trajectory label of a plant input or output or a set-point, ``"F_H2 setpoint [mol/s]"``."""
+    return f"{name} [{unit(name)}]"
 
 
 def make_plant(params, prefix: str = "plant") -> ReformerPlant:
@@ -119,8 +135,8 @@ def make_controller(params, structure: int | None = None, gain_values=None) -> D
     units = {v.name: v for v in INPUTS}
     loops = []
     for name, meas, ref, kp, ki in (
-        (STRUCTURES[s][0], "F_H2", REFERENCES[0], kp1, ki1),
-        (STRUCTURES[s][1], "F_CO", REFERENCES[1], kp2, ki2),
+        (STRUCTURES[s][0], TRACKED[REFERENCES[0]], REFERENCES[0], kp1, ki1),
+        (STRUCTURES[s][1], TRACKED[REFERENCES[1]], REFERENCES[1], kp2, ki2),
     ):
         lo, hi = limits(params, name)
         loops.append(
@@ -156,9 +172,7 @@ def build(params) -> System:
     for name in _INPUT_NAMES:
         if name not in STRUCTURES[s]:
             signals[name] = Constant(float(params[f"plant.nominal.{name}"]))
-    overview = ("F_H2 [mol/s]", "F_H2 setpoint [-]", "F_CO [mol/s]", "F_CO setpoint [-]") + tuple(
-        f"{n} [{'mol/s' if n.startswith('F') else 'K'}]" for n in STRUCTURES[s]
-    )
+    overview = tuple(column(n) for n in ("F_H2", REFERENCES[0], "F_CO", REFERENCES[1], *STRUCTURES[s]))
     return System(plant, (ctrl,), signals, overview=overview, summarize=_summary, binding=binding(params, ctrl))
 
 
