@@ -34,7 +34,7 @@ def _parser() -> argparse.ArgumentParser:
     pl = psub.add_parser("list", help="list parameter sets", description="List the parameter sets.")
     pl.set_defaults(func=_cmd_params_list)
     ps = psub.add_parser("show", help="show one parameter set", description="Show every parameter of a set.")
-    ps.add_argument("name", help="parameter set, e.g. hung2020")
+    ps.add_argument("name", help="parameter set, e.g. hung2020, or a parameter-set file, e.g. my_set.toml")
     ps.set_defaults(func=_cmd_params_show)
     pr.set_defaults(func=lambda a: _usage(pr))
 
@@ -161,7 +161,7 @@ def _cmd_params_show(args):
     from .. import params
     from .console import console
 
-    ps = params.load(args.name)
+    ps = params.resolve(args.name)
     console.print(f"[bold]{ps.name}[/] (system {ps.system}): {ps.description}\nsource: {ps.source}\n")
     width = max(len(k) for k in ps.keys())
     for key, p in ps.parameters.items():

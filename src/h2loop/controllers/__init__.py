@@ -11,7 +11,7 @@ from .lqr import dlqr as dlqr  # noqa: E402
 from .lqr import lqr as lqr  # noqa: E402
 
 _EXPORTS = {
-    "PID": "pid", "pid_law": "pid",
+    "PID": "pid", "pid_law": "pid", "pid_parameters": "pid",
     "StateFeedback": "state_feedback",
     "FuzzyVariable": "fuzzy", "MamdaniFIS": "fuzzy",
     "FuzzyPID": "fuzzy_pid", "kp_scheduler": "fuzzy_pid",

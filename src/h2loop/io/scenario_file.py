@@ -2,7 +2,8 @@
 
 Format::
 
-    params = "hung2020"            # parameter set (required); it names the system
+    params = "hung2020"            # parameter set (required): a registered name, or a .toml file relative
+                                   # to this file ("my_set.toml"); the set names the system
     description = "one line"
     [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
     cells = 40
@@ -93,6 +94,7 @@ class SignalSection(_Strict):
     slope: float | None = None
     initial: float = 0.0
     stop: float | None = None
+    unit: str | None = None
 
 
 SIGNAL_LIMIT = 1e12
@@ -106,7 +108,7 @@ def _signal(name, s: SignalSection):
     for field in _NEEDS[s.kind]:
         if getattr(s, field) is None:
             raise ScenarioError(f"signals.{name}: kind {s.kind!r} needs '{field}'")
-    allowed = set(_NEEDS[s.kind]) | {"kind"} | ({"initial", "stop"} if s.kind == "ramp" else set())
+    allowed = set(_NEEDS[s.kind]) | {"kind", "unit"} | ({"initial", "stop"} if s.kind == "ramp" else set())
     extra = [f for f in s.model_fields_set if f not in allowed]
     if extra:
         raise ScenarioError(f"signals.{name}: kind {s.kind!r} does not take {sorted(extra)}; it takes "
@@ -252,8 +254,8 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         raise ScenarioError(f"{name}: needs 'params = \"NAME\"' naming a parameter set "
                             f"({', '.join(param_registry.names())})")
     if not isinstance(data["params"], str):
-        raise ParameterError("params", data["params"], "the name of a parameter set")
-    ps = param_registry.load(data["params"])
+        raise ParameterError("params", data["params"], "the name of a parameter set or a .toml file")
+    ps = param_registry.resolve(data["params"], base)
     for section, example in _TABLES.items():
         if section in data and not isinstance(data[section], dict):
             raise ScenarioError(f"{name}: {section} = {reprlib.repr(data[section])} must be a table, e.g. {example}")
@@ -274,19 +276,23 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         s = SimulationSection.model_validate(sim)
     except pydantic.ValidationError as e:
         raise _pydantic_error("simulation", e, SimulationSection) from None
-    signals = {}
+    signals, units = {}, {}
     for sig_name, body in (data.get("signals") or {}).items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
         if body.get("kind") == "table":  # a column of a CSV/Parquet file (io/table_signal.py)
-            from .table_signal import table_signal
+            from .table_signal import column_unit, table_signal
 
             signals[sig_name] = table_signal(sig_name, body, base)
+            units[sig_name] = column_unit(body["column"])
             continue
         try:
-            signals[sig_name] = _signal(sig_name, SignalSection.model_validate(body))
+            section = SignalSection.model_validate(body)
+            signals[sig_name] = _signal(sig_name, section)
         except pydantic.ValidationError as e:
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
+        if section.unit is not None:
+            units[sig_name] = section.unit
     initial = data.get("initial") or {}
     for k, v in initial.items():
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
@@ -294,6 +300,6 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
                    for g in s.groups)
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
-    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
+    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
     desc = data.get("description", "")
     return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source)

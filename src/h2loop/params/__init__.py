@@ -1,7 +1,9 @@
 """The registry of parameter sets: every ``*.toml`` file in this folder is one set, named by its file.
 
 ``names()`` lists them, ``load(name)`` reads and validates one (see :mod:`h2loop.core.parameters` for the
-format). A test loads every entry.
+format). A test loads every entry. A set of the user's own, outside the package, is a ``.toml`` file:
+:func:`resolve` takes a registered name or such a file's path (relative to a scenario's folder), and the set
+may name its system as ``module:function`` in its own folder (:func:`h2loop.systems.build`).
 """
 
 from __future__ import annotations
@@ -32,6 +34,28 @@ def load(name: str) -> ParameterSet:
 
         raise ScenarioError(f"{path.name}: [set] name is {ps.name!r}, expected {name!r} (the file's name)")
     return ps
+
+
+def is_file_name(name: str) -> bool:
+    """Whether ``name`` names a parameter-set file (ends in ``.toml``) rather than a registered set."""
+    return name.endswith(".toml")
+
+
+def load_file(path) -> ParameterSet:
+    """Read the parameter-set file ``path`` (a user's own set; read afresh at every call)."""
+    p = Path(path)
+    if not p.is_file():
+        from ..core.errors import ParameterError
+
+        raise ParameterError("params", str(path), f"an existing parameter-set file (looked for {p.resolve()})")
+    return ParameterSet.from_toml(p.resolve())
+
+
+def resolve(name: str, base=None) -> ParameterSet:
+    """The set ``name``: a registered name (``"hung2020"``) or a ``.toml`` file relative to ``base``."""
+    if is_file_name(name):
+        return load_file(Path(base or ".") / name)
+    return load(name)
 
 
 def path(name: str) -> Path:
