@@ -48,8 +48,8 @@ CASES = [
      "controller_params (PID)['kp'] = 'abc' is not a number"),
     ("None value", lambda s: {"controller_params": _ctrl(s, kp=object())}, H2loopError, "is not a number"),
     ("unknown plant key", lambda s: {"plant_params": dict(s[0].plant.params, E=1.0)}, UnknownNameError,
-     "unknown key in plant_params (LinearPlant) 'E'; known: A, B, C, D"),
-    ("plant params not a dict", lambda s: {"plant_params": 3.0}, H2loopError, "plant_params (LinearPlant)"),
+     "unknown key in plant_params (FirstOrderLag) 'E'; known: gain, time_constant"),
+    ("plant params not a dict", lambda s: {"plant_params": 3.0}, H2loopError, "plant_params (FirstOrderLag)"),
     ("too many controller entries", lambda s: {"controller_params": (_ctrl(s), _ctrl(s))}, H2loopError,
      "controller_params has 2 entries for 1 controllers"),
 ]
