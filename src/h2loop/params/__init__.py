@@ -41,20 +41,22 @@ def is_file_name(name: str) -> bool:
     return name.endswith(".toml")
 
 
-def load_file(path) -> ParameterSet:
-    """Read the parameter-set file ``path`` (a user's own set; read afresh at every call)."""
+def load_file(path, given: str | None = None) -> ParameterSet:
+    """Read the parameter-set file ``path`` (a user's own set; read afresh at every call); ``given``: the name
+    as the user wrote it, for the error."""
     p = Path(path)
     if not p.is_file():
         from ..core.errors import ParameterError
 
-        raise ParameterError("params", str(path), f"an existing parameter-set file (looked for {p.resolve()})")
+        raise ParameterError("params", given or str(path), f"an existing parameter-set file (looked for "
+                             f"{p.resolve()})")
     return ParameterSet.from_toml(p.resolve())
 
 
 def resolve(name: str, base=None) -> ParameterSet:
     """The set ``name``: a registered name (``"hung2020"``) or a ``.toml`` file relative to ``base``."""
     if is_file_name(name):
-        return load_file(Path(base or ".") / name)
+        return load_file(Path(base or ".") / name, name)
     return load(name)
 
 
