@@ -118,3 +118,27 @@ def test_lqr_loop_reaches_set_point():
                   solver=SolverOptions("rk4", step=0.25))
     traj = simulate(s.plant, s.controllers, sc)
     assert traj["speed [rpm]"][-1] == pytest.approx(100.0, abs=1e-6)
+
+
+def test_calibrated_component_equals_the_constant_model():
+    """Oracle: ConveyorPlant with R, k, b, J from motor_constants in Python floats (the model before the
+    conveyor declared its parameters): the component's constants and its f and g agree to 1e-14 relative at
+    random states and inputs (the constants are now computed in the equations, by the same arithmetic)."""
+    import math
+
+    plant = plant_from(PS)
+    tau = -PS["controller.sample_time"] / math.log(PS["plant.identified.dominant_pole"])
+    R, k, b, J = motor_constants(PS["plant.identified.dc_gain"], tau, PS["plant.motor.stall_current"],
+                                 PS["plant.motor.voltage"], PS["plant.motor.no_load_current"])
+    c = {key: float(v) for key, v in plant.constants(plant.params).items()}
+    np.testing.assert_allclose([c["R"], c["k"], c["b"], c["J"]], [R, k, b, J], rtol=1e-14, atol=0)
+    ref = ConveyorPlant(R, k, b, J, drum_radius=PS["plant.drum_radius"], belt_friction=PS["plant.belt_friction"],
+                        v_min=0.0, v_max=PS["plant.motor.voltage"])
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = np.array([rng.uniform(0.0, 25.0), rng.uniform(0.0, 100.0)])
+        u = np.array([rng.uniform(-2.0, 14.0), rng.uniform(0.0, 5.0)])
+        np.testing.assert_allclose(plant.f(0.0, x, u, plant.params), ref.f(0.0, x, u, ref.params), rtol=1e-14,
+                                   atol=1e-300)
+        np.testing.assert_allclose(plant.g(0.0, x, u, plant.params), ref.g(0.0, x, u, ref.params), rtol=1e-14,
+                                   atol=1e-300)
