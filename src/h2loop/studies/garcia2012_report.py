@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from ..systems import reformer as ref
 from .comparison import Row
 
 __all__ = ["rows", "claims", "CAUSES"]
@@ -234,7 +235,7 @@ def claims(res) -> list[tuple[str, str, str]]:
     for s in (2, 3, 5):
         d = res["disturbance"].get(s)
         if d:
-            temps = [n for n in d if n.startswith("T")]
+            temps = [n for n in d if ref.unit(n) == "K"]  # the temperature inputs
             more = all(abs(d[n]["peak F_H2 [%]"]) > abs(d[n]["peak F_CO [%]"]) for n in temps)
             out.append(
                 (
