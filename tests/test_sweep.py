@@ -22,6 +22,7 @@ from h2loop.cli.main import main
 from h2loop.io.run import prepare
 from h2loop.sweep import load_sweep, read_results, run_sweep
 from h2loop.sweep.designs import design_key, designs
+from h2loop.sweep.runner import run_chunk
 
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = ROOT / "sweeps" / "first_order_pi_gains.toml"
@@ -176,6 +177,21 @@ def test_a_design_that_changes_the_structure_is_recorded_invalid(tmp_path):
     df = read_results(tmp_path / "o").set_index("controller.type")
     assert df.loc["fuzzy_pid", "status"] == "ok"
     assert df.loc["pid", "status"] == "invalid" and "structure" in df.loc["pid", "message"]
+
+
+def test_a_key_the_system_does_not_read_is_recorded_invalid(tmp_path):
+    """With a PID speed loop the LQR's gains are not read: each such design would build the reference system
+    again and silently give its numbers (oracle: the reference system itself, rebuilt); recorded invalid, while
+    a design equal to the base value stays ok."""
+    p = tmp_path / "s.toml"
+    p.write_text(f'scenario = "{ROOT / "scenarios" / "maghfiroh2020_noload_100.toml"}"\nchunk_size = 2\n'
+                 '[set]\n"simulation.duration" = 2.0\n"controller.type" = "pid"\n'
+                 '[vary."controller.lqr.k1"]\nvalues = [0.5, 0.7]\n')
+    spec = load_sweep(p)
+    base = spec.base.params["controller.lqr.k1"]
+    rows = run_chunk(spec, [{"controller.lqr.k1": 0.7}, {"controller.lqr.k1": base}])
+    assert rows[0]["status"] == "invalid" and "does not read it" in rows[0]["message"], rows[0]
+    assert rows[1]["status"] == "ok", rows[1]
 
 
 def test_a_design_whose_default_schedules_depend_on_it_is_recorded_invalid(tmp_path):

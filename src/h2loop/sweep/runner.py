@@ -59,6 +59,12 @@ def _design_params(spec, ref, design):
     if _skeleton(system) != _skeleton(ref_system):
         raise H2loopError("this design changes the structure of the system (not only numbers); "
                           "sweep it in separate sweeps")
+    changed = [k for k in design if params[k] != spec.base.params[k]]
+    if changed and eqx.tree_equal(_params_of(system), _params_of(ref_system)) and eqx.tree_equal(
+            (own.signals, own.initial_state), (scenario.signals, scenario.initial_state)):
+        raise H2loopError(f"{', '.join(changed)}: the system built with this design is the one built without "
+                          "it: with these settings the system does not read it (e.g. a gain of another "
+                          "controller type)")
     return _params_of(system), (own.signals, own.initial_state)
 
 
