@@ -43,7 +43,7 @@ def test_identified_model_discrete_reading():
 def test_plant_keeps_dc_gain_and_dominant_pole(plant):
     """Oracle: python-control sample_system (ZOH, Ts = 0.5 s) of the linear speed dynamics: pole 0.942443,
     DC gain 200 rpm / 12 V; the sampled step stays within 4.5 % of eq. (1)'s final value."""
-    p = {k: float(v) for k, v in plant.params.items()}
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
     a = -(p["k"] ** 2 / p["R"] + p["b"]) / p["J"]
     bu = p["k"] / p["R"] / p["J"]
     sysd = control.sample_system(control.ss([[a]], [[bu]], [[RPM_PER_RAD_S]], [[0]]), 0.5, method="zoh")
@@ -58,7 +58,7 @@ def test_plant_keeps_dc_gain_and_dominant_pole(plant):
 def test_constant_voltage_analytic_energy(plant):
     """Oracle: ω(t) = ω∞(1 - e^{-t/τ}), i = (u - kω)/R, E = (u/R)(uT - kω∞(T - τ(1 - e^{-T/τ}))) (rel
     1e-9)."""
-    p = {k: float(v) for k, v in plant.params.items()}
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
     u, T = 9.0, 30.0
     c = p["k"] ** 2 / p["R"] + p["b"]
     tau, w_inf = p["J"] / c, p["k"] * u / p["R"] / c
@@ -74,7 +74,7 @@ def test_constant_voltage_analytic_energy(plant):
 
 def test_saturation_and_load_steady_state(plant):
     """Oracle: the steady state (k u/R - μ m g r)/(k²/R + b) with u clipped to 12 V; 12 V gives 200 rpm."""
-    p = {k: float(v) for k, v in plant.params.items()}
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
     m = 3.0
     traj = simulate(plant, None, Scenario(150.0, {"voltage": Constant(20.0), "load mass": Constant(m)},
                                           solver=SolverOptions("rk4", step=0.5), tick=0.5))
@@ -118,3 +118,27 @@ def test_lqr_loop_reaches_set_point():
                   solver=SolverOptions("rk4", step=0.25))
     traj = simulate(s.plant, s.controllers, sc)
     assert traj["speed [rpm]"][-1] == pytest.approx(100.0, abs=1e-6)
+
+
+def test_calibrated_component_equals_the_constant_model():
+    """Oracle: ConveyorPlant with R, k, b, J from motor_constants in Python floats (the model before the
+    conveyor declared its parameters): the component's constants and its f and g agree to 1e-14 relative at
+    random states and inputs (the constants are now computed in the equations, by the same arithmetic)."""
+    import math
+
+    plant = plant_from(PS)
+    tau = -PS["controller.sample_time"] / math.log(PS["plant.identified.dominant_pole"])
+    R, k, b, J = motor_constants(PS["plant.identified.dc_gain"], tau, PS["plant.motor.stall_current"],
+                                 PS["plant.motor.voltage"], PS["plant.motor.no_load_current"])
+    c = {key: float(v) for key, v in plant.constants(plant.params).items()}
+    np.testing.assert_allclose([c["R"], c["k"], c["b"], c["J"]], [R, k, b, J], rtol=1e-14, atol=0)
+    ref = ConveyorPlant(R, k, b, J, drum_radius=PS["plant.drum_radius"], belt_friction=PS["plant.belt_friction"],
+                        v_min=0.0, v_max=PS["plant.motor.voltage"])
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = np.array([rng.uniform(0.0, 25.0), rng.uniform(0.0, 100.0)])
+        u = np.array([rng.uniform(-2.0, 14.0), rng.uniform(0.0, 5.0)])
+        np.testing.assert_allclose(plant.f(0.0, x, u, plant.params), ref.f(0.0, x, u, ref.params), rtol=1e-14,
+                                   atol=1e-300)
+        np.testing.assert_allclose(plant.g(0.0, x, u, plant.params), ref.g(0.0, x, u, ref.params), rtol=1e-14,
+                                   atol=1e-300)

@@ -2,8 +2,9 @@
 
 Format::
 
-    params = "hung2020"            # parameter set (required): a registered name or a file ("my_set.toml",
-                                   # relative to this file, e.g. one written by h2loop fit); it names the system
+    params = "hung2020"            # parameter set (required): a registered name, or a .toml file relative
+                                   # to this file ("my_set.toml", e.g. one written by h2loop fit); the set
+                                   # names the system
     description = "one line"
     [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
     cells = 40
@@ -94,6 +95,7 @@ class SignalSection(_Strict):
     slope: float | None = None
     initial: float = 0.0
     stop: float | None = None
+    unit: str | None = None
 
 
 SIGNAL_LIMIT = 1e12
@@ -108,7 +110,7 @@ def _signal(name, s: SignalSection):
     for field in _NEEDS[s.kind]:
         if getattr(s, field) is None:
             raise ScenarioError(f"signals.{name}: kind {s.kind!r} needs '{field}'")
-    allowed = set(_NEEDS[s.kind]) | {"kind"} | ({"initial", "stop"} if s.kind == "ramp" else set())
+    allowed = set(_NEEDS[s.kind]) | {"kind", "unit"} | ({"initial", "stop"} if s.kind == "ramp" else set())
     extra = [f for f in s.model_fields_set if f not in allowed]
     if extra:
         raise ScenarioError(f"signals.{name}: kind {s.kind!r} does not take {sorted(extra)}; it takes "
@@ -175,11 +177,15 @@ def parse_overrides(items) -> dict:
 
 
 def apply_overrides(data: dict, overrides: dict) -> dict:
-    """Set dotted ``overrides`` into the nested file ``data`` (a copy)."""
+    """Set dotted ``overrides`` into the nested file ``data`` (a copy).
+
+    A table value is merged leaf by leaf (``{"simulation": {"duration": 5}}`` sets the duration and keeps the
+    step and the log interval), as a dotted key would be: an override never drops a key it does not name.
+    """
     import copy
 
     data = copy.deepcopy(data)
-    for key, value in overrides.items():
+    for key, value in flatten(overrides):
         parts = key.split(".")
         node = data
         for p in parts[:-1]:
@@ -233,17 +239,6 @@ def _check_number_given(p, key, value):
         raise ScenarioError(f"{key} = {value!r} is not a number: valid is {p.valid}")
 
 
-def _parameter_set(name: str, base) -> ParameterSet:
-    """A registered set by name, or a parameter-set file (``"fitted.toml"``, relative to the scenario file)."""
-    if not name.endswith(".toml"):
-        return param_registry.load(name)
-    path = (Path(base) if base is not None else Path.cwd()) / name
-    if not path.is_file():
-        raise ParameterError("params", name, f"a registered set ({', '.join(param_registry.names())}) or an "
-                             f"existing parameter-set file (looked for {path.name} next to the scenario file)")
-    return ParameterSet.from_toml(path)
-
-
 def load_scenario(path, overrides: dict | None = None) -> ScenarioSpec:
     """Read and completely validate a scenario file (plus ``--set`` overrides)."""
     path = Path(path)
@@ -261,8 +256,8 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         raise ScenarioError(f"{name}: needs 'params = \"NAME\"' naming a parameter set "
                             f"({', '.join(param_registry.names())})")
     if not isinstance(data["params"], str):
-        raise ParameterError("params", data["params"], "the name of a parameter set")
-    ps = _parameter_set(data["params"], base)
+        raise ParameterError("params", data["params"], "the name of a parameter set or a .toml file")
+    ps = param_registry.resolve(data["params"], base)
     for section, example in _TABLES.items():
         if section in data and not isinstance(data[section], dict):
             raise ScenarioError(f"{name}: {section} = {reprlib.repr(data[section])} must be a table, e.g. {example}")
@@ -283,19 +278,23 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         s = SimulationSection.model_validate(sim)
     except pydantic.ValidationError as e:
         raise _pydantic_error("simulation", e, SimulationSection) from None
-    signals = {}
+    signals, units = {}, {}
     for sig_name, body in (data.get("signals") or {}).items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
         if body.get("kind") == "table":  # a column of a CSV/Parquet file (io/table_signal.py)
-            from .table_signal import table_signal
+            from .table_signal import column_unit, table_signal
 
             signals[sig_name] = table_signal(sig_name, body, base)
+            units[sig_name] = column_unit(body["column"])
             continue
         try:
-            signals[sig_name] = _signal(sig_name, SignalSection.model_validate(body))
+            section = SignalSection.model_validate(body)
+            signals[sig_name] = _signal(sig_name, section)
         except pydantic.ValidationError as e:
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
+        if section.unit is not None:
+            units[sig_name] = section.unit
     initial = data.get("initial") or {}
     for k, v in initial.items():
         if isinstance(v, bool) or not isinstance(v, int | float):
@@ -305,6 +304,6 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
                    for g in s.groups)
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
-    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
+    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
     desc = data.get("description", "")
     return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source)

@@ -26,13 +26,18 @@ import numpy as np
 from ..core.errors import ScenarioError
 from ..core.signal import PiecewiseLinear, Steps
 
-__all__ = ["table_signal", "read_table", "FIELDS"]
+__all__ = ["column_unit", "table_signal", "read_table", "FIELDS"]
 
 FIELDS = ("kind", "file", "column", "time_column", "interpolation", "unit")
 MAX_TABLE_BYTES = 256 * 2**20
 """Largest table file read (256 MiB, some ten million rows of a CSV): the whole file is held in memory."""
 _UNIT = re.compile(r"\[([^\]]*)\]\s*$")
 
+
+
+def column_unit(column: str) -> str:
+    """The unit in a column label (``"grade [-]"`` → ``"-"``); ``table_signal`` has checked it is there."""
+    return _UNIT.search(column)[1]
 
 def read_table(path: Path, columns) -> dict:
     """The named columns of a CSV or Parquet file as float arrays; errors name the file and the column."""

@@ -62,7 +62,7 @@ def context(params) -> Context:
     plant = ref.make_plant(params)
     p = plant.params
     outlet = jax.jit(jax.vmap(lambda u: march(u, p, plant.nodes)[0][2, -1]))
-    u0 = np.asarray(p["u_nom"])
+    u0 = np.asarray(plant.nominal_inputs(p))
     ctx = Context(params, plant, u0, np.zeros(2), outlet)
     ctx.y0 = ctx.steady(u0)[0]
     return ctx
@@ -83,8 +83,9 @@ def reachability(ctx: Context, structure: int, d_h2: float, d_co: float, G=None,
     lo = np.array([a for a, _ in lim]) / ctx.u0[idx] - 1
     hi = np.array([b for _, b in lim]) / ctx.u0[idx] - 1
     pairs = list(zip(names, idx, strict=True))
-    phys_lo = np.array([-0.9 if n.startswith("F") else 400.0 / ctx.u0[i] - 1 for n, i in pairs])
-    phys_hi = np.array([2.0 if n.startswith("F") else 900.0 / ctx.u0[i] - 1 for n, i in pairs])
+    flow = [ref.unit(n) == "mol/s" for n in names]  # a flow, else a temperature [K]
+    phys_lo = np.array([-0.9 if f else 400.0 / ctx.u0[i] - 1 for f, (_, i) in zip(flow, pairs, strict=True)])
+    phys_hi = np.array([2.0 if f else 900.0 / ctx.u0[i] - 1 for f, (_, i) in zip(flow, pairs, strict=True)])
     z = np.zeros(2)  # relative moves of the two inputs
     ok = False
     eps = 1e-4
@@ -200,13 +201,13 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
     refs = refs or ((duration, 1.0, 1.0), (duration, 1.0, 1.0))
     pi = ref.make_controller(ctx.params, structure, gains)  # validates the gains and sets the limits
     pp = dict(ctx.plant.params)
-    cp = dict(pi.params)
+    cp = {loop: dict(v) for loop, v in pi.params.items()}
     y0 = ctx.y0
     if u_op is not None:
         u_op = np.asarray(u_op, dtype=float)
-        pp["u_nom"] = jnp.asarray(u_op)
-        idx = [INPUT_NAMES.index(n) for n in ref.STRUCTURES[structure]]
-        cp["u0"] = jnp.asarray(u_op[idx])
+        pp["nominal"] = {n: jnp.asarray(u_op[i]) for i, n in enumerate(INPUT_NAMES)}
+        for i, n in enumerate(ref.STRUCTURES[structure]):
+            cp[f"loop{i + 1}"]["u0"] = jnp.asarray(u_op[INPUT_NAMES.index(n)])
         y0 = ctx.steady(u_op)[0]
     sub = dataclasses.replace(ctx, y0=y0, u0=ctx.u0 if u_op is None else u_op)
     sig = _signals(sub, structure, refs, dist or {})
@@ -232,8 +233,8 @@ def change_metrics(
     t = tr.t
     m = (t >= t_change - 1e-9) & (t < t_end - 1e-9)  # up to the next change (exclusive)
     ys = [np.asarray(tr[f"{n} [mol/s]"])[m] for n in OUTPUT_NAMES]
-    rs = [np.asarray(tr[f"{n} [-]"])[m] for n in ref.REFERENCES]
-    r_before = float(np.asarray(tr[f"{ref.REFERENCES[which]} [-]"])[np.flatnonzero(t < t_change)[-1]])
+    rs = [np.asarray(tr[ref.column(n)])[m] for n in ref.REFERENCES]
+    r_before = float(np.asarray(tr[ref.column(ref.REFERENCES[which])])[np.flatnonzero(t < t_change)[-1]])
     r_after = float(rs[which][-1])
     rel = abs(r_after / r_before - 1)
     band = 0.02 * rel
@@ -251,8 +252,7 @@ def change_metrics(
     over = float(max(0.0, 100 * (np.max(d) - 1)))
     moves, sat = {}, {}
     for n in ref.STRUCTURES[structure]:
-        unit = "mol/s" if n.startswith("F") else "K"
-        u = np.asarray(tr[f"{n} [{unit}]"])[m]
+        u = np.asarray(tr[ref.column(n)])[m]
         i = INPUT_NAMES.index(n)
         moves[n] = float(100 * (u[-1] / u_nom[i] - 1))
         lo, hi = ref.limits(ctx.params, n)
