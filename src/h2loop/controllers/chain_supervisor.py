@@ -103,7 +103,8 @@ class ChainSupervisor(AbstractController):
         u_rel = jnp.clip((p_b - p["p_rel"]) / p["dp_rel"], 0.0, 1.0)
         purge = jnp.minimum(jnp.maximum(u_ratio, u_rel), 1.0)
         scale = p["volume"] / p["v_ref"]  # the outer gains scale with the buffer volume (spec §5)
-        outer_p = {**p["outer"], "kp": p["outer"]["kp"] * scale, "ki": p["outer"]["ki"] * scale}
+        lp = p["outer"]["loop1"]
+        outer_p = {"loop1": {**lp, "kp": lp["kp"] * scale, "ki": lp["ki"] * scale}}
         ref, s_outer = self.outer.step(t, y, {"pressure setpoint": p["p_set"]}, state[0], outer_p)
         h2_ref = ref["H2 setpoint"]
         e0, w0 = p["inner"]["loop1"]["u0"], p["inner"]["loop2"]["u0"]

@@ -122,7 +122,7 @@ class DecentralizedPI(AbstractController):
         self.measurements = tuple(lp.measurement for lp in loops)
         self.references = tuple(lp.reference for lp in loops)
 
-    def _stacked(self, p):
+    def loop_arrays(self, p):
         """The loops' numbers as arrays over the loops (in loop order; never dict order), as ``pid_law`` reads."""
         names = [f"loop{i + 1}" for i in range(len(self.outputs))]
         out = {k: jnp.stack([p[n][k] for n in names]) for k in ("kp", "ki", "u0", "u_min", "u_max")}
@@ -138,12 +138,12 @@ class DecentralizedPI(AbstractController):
         return (z, z, z, jnp.zeros(n, dtype=bool))
 
     def initial_output(self, p):
-        p = self._stacked(p)
+        p = self.loop_arrays(p)
         u = jnp.clip(p["u0"], p["u_min"], p["u_max"])
         return {v.name: u[i] for i, v in enumerate(self.outputs)}
 
     def step(self, t, y, r, state, p):
         e = jnp.stack([r[ref] - y[m] for ref, m in zip(self.references, self.measurements, strict=True)])
         law = lambda e_, s_, p_: pid_law(e_, s_, p_, self.sample_time, "parallel", "clamping")  # noqa: E731
-        u, _, state = jax.vmap(law)(e, state, self._stacked(p))
+        u, _, state = jax.vmap(law)(e, state, self.loop_arrays(p))
         return {v.name: u[i] for i, v in enumerate(self.outputs)}, state

@@ -73,7 +73,7 @@ def pairing_params(ctrl: DecentralizedPI, held: np.ndarray) -> dict:
     """:class:`PairingPI` parameters equal to the decentralised controller ``ctrl`` (inputs held ``held``)."""
     names = [v.name for v in INPUTS]
     which = np.array([names.index(v.name) for v in ctrl.outputs], dtype=float)
-    return dict(ctrl.params) | {"which": jnp.asarray(which), "u_held": jnp.asarray(np.asarray(held, float))}
+    return ctrl.loop_arrays(ctrl.params) | {"which": jnp.asarray(which), "u_held": jnp.asarray(np.asarray(held, float))}
 
 
 def open_loop_params(held: np.ndarray) -> dict:

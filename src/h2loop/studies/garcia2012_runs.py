@@ -211,7 +211,7 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
         y0 = ctx.steady(u_op)[0]
     sub = dataclasses.replace(ctx, y0=y0, u0=ctx.u0 if u_op is None else u_op)
     sig = _signals(sub, structure, refs, dist or {})
-    cp = pairing_params(pi, _held(sig)) | {"u0": cp["u0"]}
+    cp = pairing_params(pi, _held(sig)) | {"u0": jnp.stack([cp[f"loop{i + 1}"]["u0"] for i in range(len(cp))])}
     tr = simulate(
         ctx.plant, _controller(cp, pi.sample_time), Scenario(duration, sig, solver=SOLVER), plant_params=pp,
         controller_params=cp
