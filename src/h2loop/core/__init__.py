@@ -22,6 +22,8 @@ from .signal import PiecewiseLinear as PiecewiseLinear
 from .signal import Ramp as Ramp
 from .signal import Step as Step
 from .signal import Steps as Steps
+from .solver import AbstractSolver as AbstractSolver
+from .solver import SolverStatus as SolverStatus
 from .trajectory import Trajectory as Trajectory
 from .variable import Variable as Variable
 from .variable import variables as variables

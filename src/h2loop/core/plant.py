@@ -48,6 +48,19 @@ class AbstractPlant(eqx.Module):
         """Projection applied after every fixed step (e.g. a diode keeping a current >= 0). Default: none."""
         return x
 
+    # -- optional capabilities (a solver reads them; a plant overrides the ones it has) ------------------
+    def block_structure(self):
+        """The block pattern of ``∂f/∂x``, or ``None`` (the default) when the plant declares none.
+
+        A plant that overrides this returns ``(sizes, far)``: its state splits into consecutive blocks of the
+        given sizes (summing to the number of states), and block ``b`` depends only on itself, on block
+        ``b − 1`` and on block ``far[b]`` (an earlier block ``< b − 1``, or −1 for none). A tubular reactor
+        discretised by the method of lines is such a chain of node blocks. The stiff solver
+        :class:`h2loop.sim.solvers.ROS3` then assembles the Jacobian from a few Jacobian-vector products and
+        solves its linear systems by block forward substitution; ``None`` makes it one dense block.
+        """
+        return None
+
     # -- names ------------------------------------------------------------------------------------------
     def state_index(self, name: str) -> int:
         """Index of the state called ``name`` (name or label)."""

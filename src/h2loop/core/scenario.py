@@ -12,17 +12,22 @@ from collections.abc import Mapping
 
 from .errors import ParameterError
 from .signal import AbstractSignal, Constant
+from .solver import AbstractSolver
 
 __all__ = ["Scenario", "SolverOptions", "SOLVERS"]
 
 SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock")
-"""Solver names: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff); adaptive
-linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured)."""
+"""Solver names of scenario files: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff);
+adaptive linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured).
+Each names a solver class of :mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``, ``Kvaerno5``, ``ROS3``)."""
 
 
 @dataclasses.dataclass(frozen=True)
 class SolverOptions:
-    """How the plant is integrated between ticks.
+    """How the plant is integrated between ticks, by name, as scenario files say it.
+
+    The engine builds the solver object it names (:func:`h2loop.sim.solvers.from_options`); a scenario may
+    also take a solver object directly.
 
     Parameters
     ----------
@@ -65,8 +70,9 @@ class Scenario:
         Schedules by name. A plant input with the same name, not written by a controller, is driven by it.
     initial_state : mapping of str to float
         States to start from, by name; the others start at the plant's ``initial_state``.
-    solver : SolverOptions
-        Integration method and tolerances.
+    solver : SolverOptions or AbstractSolver
+        Integration method and tolerances: options naming a solver, or a solver object
+        (e.g. ``h2loop.sim.solvers.ROS3(rtol=1e-6)``).
     log_interval : float or None
         Interval of the logged samples [s]; a whole multiple of the base tick. ``None``: every tick.
     tick : float or None
@@ -76,13 +82,15 @@ class Scenario:
     duration: float
     signals: Mapping[str, AbstractSignal] = dataclasses.field(default_factory=dict)
     initial_state: Mapping[str, float] = dataclasses.field(default_factory=dict)
-    solver: SolverOptions = dataclasses.field(default_factory=SolverOptions)
+    solver: SolverOptions | AbstractSolver = dataclasses.field(default_factory=SolverOptions)
     log_interval: float | None = None
     tick: float | None = None
 
     def __post_init__(self):
         if not (isinstance(self.duration, int | float) and 0 < self.duration <= 1e9):
             raise ParameterError("simulation.duration", self.duration, "(0, 1e9] s")
+        if not isinstance(self.solver, SolverOptions | AbstractSolver):
+            raise ParameterError("solver", type(self.solver).__name__, "a SolverOptions or an AbstractSolver")
         sig = {k: (v if isinstance(v, AbstractSignal) else Constant(float(v))) for k, v in self.signals.items()}
         object.__setattr__(self, "signals", sig)
         for name, v in (("log_interval", self.log_interval), ("tick", self.tick)):

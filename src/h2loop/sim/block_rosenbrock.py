@@ -8,13 +8,13 @@ KPP Rosenbrock integrator, with ``J = ∂f/∂x`` at the step start and ``M = I/
     M K_i = f(t + α_i h, x + Σ_j a_ij K_j) + Σ_j (c_ij / h) K_j + γ_i h ∂f/∂t
     x_new = x + Σ_i m_i K_i,      err = Σ_i e_i K_i
 
-Step-size control: ``‖err‖ = rms(err / (atol + rtol max(|x|, |x_new|)))``, accept when ≤ 1, next
-``h ← h · clip(0.9 ‖err‖^(−1/3), 0.2, 6)``. Each tick is its own initial-value problem (the engine restarts
-at every controller tick); the first trial step is the whole tick.
+The coefficients are the validated :data:`.solvers.tableau.ROS3_TABLEAU`; the step-size control, the state
+carried across intervals and the dense output are in :class:`.solvers.ros3.ROS3`. This module holds the
+linear algebra.
 
-Structure: a plant may declare ``block_structure() -> (sizes, far)``: its state splits into consecutive
-blocks of the given sizes, and block b depends only on itself, on block b − 1 and on block ``far[b]`` (an
-earlier block, −1 for none). Then
+Structure: a plant may declare :meth:`~h2loop.core.AbstractPlant.block_structure` ``-> (sizes, far)``: its
+state splits into consecutive blocks of the given sizes, and block b depends only on itself, on block b − 1 and
+on block ``far[b]`` (an earlier block, −1 for none). Then
 
 - the Jacobian is assembled from ``n_colors × max(sizes)`` Jacobian-vector products instead of n, by a
   greedy colouring of column blocks whose row footprints do not overlap (a reactor chain needs 2 colours, one
@@ -34,31 +34,7 @@ import numpy as np
 
 from ..core.errors import ParameterError
 
-__all__ = [
-    "BlockPattern",
-    "block_pattern",
-    "jacobian_blocks",
-    "make_stepper",
-    "block_rosenbrock_advance",
-    "ROS3",
-]
-
-_G = 0.43586652150845899941601945119356
-ROS3 = {
-    "gamma": _G,
-    "a21": 1.0,
-    "a31": 1.0,
-    "a32": 0.0,
-    "c21": -0.10156171083877702091975600115545e1,
-    "c31": 0.40759956452537699824805835358067e1,
-    "c32": 0.92076794298330791242156818474003e1,
-    "m": (1.0, 0.61697947043828245592553615689730e1, -0.42772256543218573326238373806514),
-    "e": (0.5, -0.29079558716805469821718236208017e1, 0.22354069897811569627360909276199),
-    "alpha": (0.0, _G, _G),
-    "gammas": (_G, 0.24291996454816804366592249683314, 0.21851380027664058511513169485832e1),
-    "order": 3,
-}
-"""ROS3 coefficients (KPP ``Ros3``; stage 3 reuses the right-hand side of stage 2)."""
+__all__ = ["BlockPattern", "block_pattern", "jacobian_blocks", "linearize", "make_stepper"]
 
 
 class BlockPattern:
@@ -109,10 +85,10 @@ class BlockPattern:
 
 def block_pattern(plant, n: int) -> BlockPattern:
     """The plant's :class:`BlockPattern`, or one dense block when it declares none."""
-    bs = getattr(plant, "block_structure", None)
+    bs = plant.block_structure()
     if bs is None:
         return BlockPattern((n,), (-1,))
-    sizes, far = bs()
+    sizes, far = bs
     if sum(sizes) != n:
         raise ParameterError("block_structure sizes", f"sum {sum(sizes)}", f"the plant's {n} states")
     return BlockPattern(sizes, far)
@@ -122,6 +98,23 @@ def jacobian_blocks(f, t, x, pat: BlockPattern):
     """Diagonal, sub-diagonal and far blocks of ∂f/∂x at (t, x), each of shape (nb, m, m)."""
     S = jnp.asarray(pat.seeds)
     Jc = jax.vmap(lambda v: jax.jvp(lambda z: f(t, z), (x,), (v,))[1])(S)  # (n_seeds, n)
+    return _blocks(Jc, pat)
+
+
+def linearize(f, t, x, pat: BlockPattern):
+    """``(blocks, f(t, x), ∂f/∂t)`` from one batch of Jacobian-vector products (one trace of ``f``'s JVP).
+
+    The seeds of :func:`jacobian_blocks` plus one in the time direction; the primal output is ``f(t, x)``.
+    """
+    k = pat.seeds.shape[0]
+    Sx = jnp.concatenate([jnp.asarray(pat.seeds), jnp.zeros((1, pat.n))])
+    St = jnp.concatenate([jnp.zeros(k), jnp.ones(1)])
+    t = jnp.asarray(t, float)
+    F, T = jax.vmap(lambda st, sx: jax.jvp(f, (t, x), (st, sx)))(St, Sx)
+    return _blocks(T[:k], pat), F[0], T[k]
+
+
+def _blocks(Jc, pat: BlockPattern):
     Jp = jnp.concatenate([Jc.T, jnp.zeros((1, Jc.shape[0]))], axis=0)[jnp.asarray(pat.pad_idx)]
     rowmask = jnp.asarray(pat.valid)[:, :, None]
 
@@ -170,66 +163,36 @@ def _solve(fac, rhs, pat: BlockPattern):
     return K.reshape(-1)[jnp.asarray(pat.unpad_pos)]
 
 
-def make_stepper(f, pat: BlockPattern, tab=ROS3):
-    """``step(t, x, h, blocks=None) -> (x_new, err)``: one ROS3 step of ``dx/dt = f(t, x)``.
+def rosenbrock_step(f, pat: BlockPattern, tab, t, x, h, lin):
+    """One step of the Rosenbrock method ``tab`` from ``(t, x)`` with ``lin = (blocks, f(t, x), ∂f/∂t)``.
+
+    Returns ``(x_new, err)`` (the transformed form of :mod:`.solvers.tableau`).
+    """
+    blocks, F, dfdt = lin
+    fac = _factor(blocks, h * tab.gamma, pat)
+    Ks = []
+    for i in range(tab.stages):
+        if i > 0 and tab.new_f(i):
+            F = f(t + tab.alpha[i] * h, x + sum(a * K for a, K in zip(tab.a[i], Ks, strict=True)))
+        rhs = F + sum((c / h) * K for c, K in zip(tab.c[i], Ks, strict=True)) + (h * tab.gammas[i]) * dfdt
+        Ks.append(_solve(fac, rhs, pat))
+    x_new = x + sum(m * K for m, K in zip(tab.m, Ks, strict=True))
+    return x_new, sum(e * K for e, K in zip(tab.e, Ks, strict=True))
+
+
+def make_stepper(f, pat: BlockPattern, tab=None):
+    """``step(t, x, h, blocks=None) -> (x_new, err)``: one step of ``dx/dt = f(t, x)`` (ROS3 by default).
 
     ``blocks`` (from :func:`jacobian_blocks`) may be passed to reuse the Jacobian at the same ``(t, x)``.
     """
-    g = tab["gamma"]
+
+    if tab is None:
+        from .solvers.tableau import ROS3_TABLEAU as tab
 
     def step(t, x, h, blocks=None):
-        blocks = jacobian_blocks(f, t, x, pat) if blocks is None else blocks
-        fac = _factor(blocks, h * g, pat)
-        dfdt = jax.jvp(lambda s: f(s, x), (t,), (jnp.ones_like(t),))[1]
-        solve = lambda rhs: _solve(fac, rhs, pat)  # noqa: E731
-        F1 = f(t, x)
-        K1 = solve(F1 + h * tab["gammas"][0] * dfdt)
-        F2 = f(t + tab["alpha"][1] * h, x + tab["a21"] * K1)
-        K2 = solve(F2 + (tab["c21"] / h) * K1 + h * tab["gammas"][1] * dfdt)
-        K3 = solve(F2 + (tab["c31"] * K1 + tab["c32"] * K2) / h + h * tab["gammas"][2] * dfdt)
-        m, e = tab["m"], tab["e"]
-        return x + m[0] * K1 + m[1] * K2 + m[2] * K3, e[0] * K1 + e[1] * K2 + e[2] * K3
+        lin = linearize(f, t, x, pat)
+        if blocks is not None:
+            lin = (blocks,) + lin[1:]
+        return rosenbrock_step(f, pat, tab, t, x, h, lin)
 
     return step
-
-
-def block_rosenbrock_advance(plant, rtol: float, atol: float, max_steps: int):
-    """Return ``advance(t0, dt, x, u, p) -> (x1, status)`` for the engine (solver name ``"rosenbrock"``)."""
-    n = len(plant.states)
-    pat = block_pattern(plant, n)
-    order = ROS3["order"]
-
-    def advance(t0, dt, x, u, p):
-        f = lambda t, z: plant.f(t, z, u, p)  # noqa: E731
-        step = make_stepper(f, pat)
-        t1 = t0 + dt
-        tol_t = 1e-12 * jnp.maximum(1.0, jnp.abs(t1))
-
-        def cond(c):
-            t, _, _, i, _ = c
-            return (t < t1 - tol_t) & (i < max_steps)
-
-        def body(c):
-            t, y, h, i, blocks = c
-            h = jnp.minimum(h, t1 - t)
-            y1, err = step(t, y, h, blocks)
-            sc = atol + rtol * jnp.maximum(jnp.abs(y), jnp.abs(y1))
-            en = jnp.sqrt(jnp.mean((err / sc) ** 2))
-            en = jnp.where(jnp.isfinite(en) & jnp.all(jnp.isfinite(y1)), en, jnp.inf)
-            ok = en <= 1.0
-            fac = jnp.clip(0.9 * jnp.maximum(en, 1e-10) ** (-1.0 / order), 0.2, 6.0)
-            fac = jnp.where(ok, fac, jnp.minimum(fac, 1.0))
-            t, y = jnp.where(ok, t + h, t), jnp.where(ok, y1, y)
-            # the Jacobian is reused after a rejected step (same t, x); recomputed after an accepted one
-            blocks = jax.lax.cond(
-                ok & (t < t1 - tol_t), lambda: jacobian_blocks(f, t, y, pat), lambda: blocks
-            )
-            return (t, y, h * fac, i + 1, blocks)
-
-        t0 = jnp.asarray(t0, float)
-        c0 = (t0, x, jnp.asarray(dt, float), jnp.asarray(0), jacobian_blocks(f, t0, x, pat))
-        t, y, _, i, _ = jax.lax.while_loop(cond, body, c0)
-        done = t >= t1 - tol_t
-        return plant.constrain(y, p), jnp.where(done, 0, 1).astype(jnp.int32)
-
-    return advance

@@ -16,33 +16,32 @@ logs without integrating.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import jax
 import jax.numpy as jnp
 
 from ..core import fastmath
+from ..core.solver import SolverStatus
 from .plan import Plan
-from .rk4 import rk4_advance
+from .solvers import RK4
 
-__all__ = ["run"]
+__all__ = ["run", "LoopCarry"]
 
-STATUS_MESSAGES = {
-    0: "ok",
-    1: "the solver failed (step limit or no convergence): try a smaller step, looser tolerances or a larger "
-       "simulation.max_steps",
-    2: "the state became NaN or infinite: check the parameters and initial state",
-}
+STATUS_MESSAGES = {s.value: s.message for s in SolverStatus}
+"""Status code → what it means and what to try (:class:`~h2loop.core.SolverStatus`)."""
 
 
-def _advance(plant, plan: Plan):
-    if plan.method == "rk4":
-        return rk4_advance(plant, plan.steps_per_tick, pack_invariants=not plan.batched)
-    if plan.method == "rosenbrock":
-        from .block_rosenbrock import block_rosenbrock_advance
+class LoopCarry(NamedTuple):
+    """What one tick hands to the next."""
 
-        return block_rosenbrock_advance(plant, plan.rtol, plan.atol, plan.max_steps)
-    from .adaptive import adaptive_advance  # diffrax is imported only when an adaptive solver is used
-
-    return adaptive_advance(plant, plan.method, plan.rtol, plan.atol, plan.max_steps)
+    x: jax.Array  # plant state at the tick
+    u: jax.Array  # plant inputs held over the previous tick
+    held: list  # each controller's held outputs
+    cstates: list  # each controller's state
+    solver: object  # the solver's state (:meth:`AbstractSolver.advance`)
+    status: jax.Array | None  # worst SolverStatus so far (None: checked on the logged rows after the loop)
+    fail: jax.Array | None  # first failing tick, -1 for none
 
 
 def run(plant, controllers, signals, pp, cps, plan: Plan):
@@ -55,7 +54,7 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
 
 
 def _run(plant, controllers, signals, pp, cps, plan: Plan):
-    advance = _advance(plant, plan)
+    solver = plan.solver.batched() if plan.batched else plan.solver
     tick = plan.tick
     state_names = [v.name for v in plant.states]
     output_names = [v.name for v in plant.outputs]
@@ -97,20 +96,17 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
 
     # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
     # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
-    check_rows = plan.method == "rk4" and plan.log_every == 1
+    check_rows = isinstance(solver, RK4) and plan.log_every == 1
 
-    def tick_fn(carry, n):
+    def tick_fn(c: LoopCarry, n):
+        u, held, cstates, row = update(n, c.x, c.u, c.held, c.cstates)
+        x1, sstate, st = solver.advance(plant, n * tick, tick, c.x, u, pp, c.solver)
         if check_rows:
-            x, u_prev, held, cstates = carry
-        else:
-            x, u_prev, held, cstates, status, fail = carry
-        u, held, cstates, row = update(n, x, u_prev, held, cstates)
-        x1, st = advance(n * tick, tick, x, u, pp)
-        if check_rows:
-            return (x1, u, held, cstates), row
-        st = jnp.maximum(st, jnp.where(jnp.all(jnp.isfinite(x1)), 0, 2).astype(jnp.int32))
-        fail = jnp.where((fail < 0) & (st > 0), n, fail).astype(jnp.int32)
-        return (x1, u, held, cstates, jnp.maximum(status, st), fail), row
+            return LoopCarry(x1, u, held, cstates, sstate, None, None), row
+        bad = jnp.where(jnp.all(jnp.isfinite(x1)), SolverStatus.OK, SolverStatus.NONFINITE)
+        st = jnp.maximum(st, bad.astype(jnp.int32))
+        fail = jnp.where((c.fail < 0) & (st > 0), n, c.fail).astype(jnp.int32)
+        return LoopCarry(x1, u, held, cstates, sstate, jnp.maximum(c.status, st), fail), row
 
     x0 = plant.initial_state(pp)
     x0 = jnp.asarray(x0, dtype=float)
@@ -125,9 +121,10 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
         bus0.update(h)
     u0 = jnp.stack([jnp.asarray(bus0[name], dtype=float) for name in input_names]) if input_names \
         else jnp.zeros((0,))
-    carry = (x0, u0, held0, cstates0)
+    s0 = solver.init(plant, jnp.zeros(()), x0, u0, pp)
+    carry = LoopCarry(x0, u0, held0, cstates0, s0, None, None)
     if not check_rows:
-        carry += (jnp.zeros((), jnp.int32), jnp.asarray(-1, jnp.int32))
+        carry = carry._replace(status=jnp.zeros((), jnp.int32), fail=jnp.asarray(-1, jnp.int32))
 
     L = plan.log_every
     n_blocks = plan.n_ticks // L
@@ -150,16 +147,16 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
             return carry, row
 
         carry, rows = jax.lax.scan(block, carry, jnp.arange(n_blocks))
-    x, u_prev, held, cstates = carry[:4]
-    *_, last = update(jnp.asarray(plan.n_ticks), x, u_prev, held, cstates)
+    *_, last = update(jnp.asarray(plan.n_ticks), carry.x, carry.u, carry.held, carry.cstates)
     rows = jnp.concatenate([rows, last[None, :]], axis=0)
     if check_rows:
         bad = ~jnp.all(jnp.isfinite(rows[1:, 1:1 + len(state_names)]), axis=1)
         status = jnp.zeros((), jnp.int32)
         fail = jnp.where(jnp.any(bad), jnp.argmax(bad), -1).astype(jnp.int32)
     else:
-        status, fail = carry[4:]
-    status = jnp.maximum(status, jnp.where(jnp.all(jnp.isfinite(rows)), 0, 2).astype(jnp.int32))
+        status, fail = carry.status, carry.fail
+    bad = jnp.where(jnp.all(jnp.isfinite(rows)), SolverStatus.OK, SolverStatus.NONFINITE)
+    status = jnp.maximum(status, bad.astype(jnp.int32))
     return rows, status, fail
 
 

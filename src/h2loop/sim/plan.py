@@ -10,6 +10,8 @@ import math
 
 from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario, ratio
+from ..core.solver import AbstractSolver
+from .solvers import RK4, from_options
 
 __all__ = ["Plan", "make_plan"]
 
@@ -24,11 +26,7 @@ class Plan:
     multiples: tuple[int, ...]
     signal_names: tuple[str, ...]
     input_names: tuple[str, ...]
-    method: str
-    steps_per_tick: int
-    rtol: float
-    atol: float
-    max_steps: int
+    solver: AbstractSolver
     columns: tuple[str, ...]
     extra_keys: tuple[str, ...]
     initial: tuple[tuple[int, float], ...]
@@ -36,6 +34,16 @@ class Plan:
     """Traced for a batch of designs (``vmap``): the right-hand side's invariants are left to XLA's hoisting
     (over a batch they are contiguous vectors) instead of packed (:mod:`.hoist`), and ``log``/``cos`` of
     :mod:`h2loop.core.fastmath` take their vectorisable form."""
+
+    @property
+    def method(self) -> str:
+        """The solver's name."""
+        return self.solver.name
+
+    @property
+    def steps_per_tick(self) -> int | None:
+        """Fixed steps per tick (RK4), else ``None``."""
+        return self.solver.steps(self.tick) if isinstance(self.solver, RK4) else None
 
 
 def make_plan(plant, controllers, scenario: Scenario) -> Plan:
@@ -78,8 +86,7 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
             raise ParameterError(f"initial.{name}", value, "a finite number")
         initial.append((known_states[name], float(value)))
 
-    opts = scenario.solver
-    steps_per_tick = max(1, math.ceil(tick / opts.step * (1 - 1e-12)))
+    solver = from_options(scenario.solver)
     cols = ["time [s]"] + [v.label for v in plant.states] + [v.label for v in plant.inputs]
     cols += [v.label for v in plant.outputs]
     seen = set(cols)
@@ -100,6 +107,5 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
     if len(set(cols)) != len(cols):
         dup = sorted({c for c in cols if cols.count(c) > 1})
         raise H2loopError(f"{type(plant).__name__}: duplicate signal labels {dup}")
-    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, opts.method, steps_per_tick,
-                opts.rtol, opts.atol, opts.max_steps, tuple(cols), tuple(extra_keys),
-                tuple(initial))
+    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, solver, tuple(cols),
+                tuple(extra_keys), tuple(initial))
