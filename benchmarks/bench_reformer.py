@@ -1,20 +1,23 @@
-"""The ethanol steam reformer (parameter set garcia2012): steady state and the structure-1 closed loop.
+"""The ethanol steam reformer (parameter set garcia2012): steady state, the open loop and the structure-1 loop.
 
-Workloads (issue 5):
+Workloads (issues 5 and 15):
 
 - steady state by node marching at the nominal inputs (N = 15, 285 states): compile time apart from the
   best of 20 later calls; target <= 50 ms;
-- structure 1 (F_E -> F_H2, F_W -> F_CO) under the Table 3 PI gains over 15,000 s with 1 s ticks, the
-  Fig. 1 set-point scenario (+10 % CO at 50 s, +10 % H2 at 400 s): h2loop ``simulate`` with the block ROS3
-  solver (``"rosenbrock"``, rtol 1e-6, atol 1e-10), compile time (first call minus a later one) apart from
-  run time;
-- baseline in the same process: scipy ``solve_ivp(method="BDF", jac_sparsity=...)`` on the same closed loop
-  (same ticks: restarted on every 1 s interval with the inputs held, the same PI law in Python, same rtol and
-  atol). Its right-hand side is the same model, jax-compiled (``jax.jit(plant.f)`` called from scipy with
-  numpy arrays: ~20 µs per call, faster than a numpy transcription); the sparsity is the plant's declared
-  node-block pattern. Both runs' final outputs are compared.
+- open loop, +10 % ethanol feed step at t = 0, 1000 s logged every 1 s (1 s ticks): h2loop ``simulate`` with
+  ``ROS3`` (rtol 1e-6, atol 1e-10) carrying its state across ticks, and restarted at every tick
+  (``carry=False``); baselines SUNDIALS CVODE (scikit-sundae, BDF, sparse SuperLU_MT) and scipy
+  ``solve_ivp(method="BDF")``, each one call over the 1001 output times; target h2loop <= 1.0x CVODE and
+  <= 0.2x scipy, compile <= 2 s;
+- structure 1 (F_E -> F_H2, F_W -> F_CO) under the Table 3 PI gains with 1 s ticks, the Fig. 1 set-point
+  scenario (+10 % CO at 50 s, +10 % H2 at 400 s): h2loop ``simulate`` against the same PI law in Python around
+  scipy BDF (restarted every tick, first step carried) and CVODE (stopped at every tick).
 
-Run: ``python -m benchmarks.bench_reformer [--horizon 15000] [--no-scipy]``.
+The baselines' settings (:mod:`.reformer_baselines`): the JAX-compiled right-hand side and exact sparse
+Jacobian, the AD sparsity pattern, same tolerances. Their model compilation is done before timing; h2loop's
+compile time is the first call minus a later one. Each h2loop row is the best of 3 runs, each baseline of 2.
+
+Run: ``python -m benchmarks.bench_reformer [--horizon 1000] [--no-baselines]``.
 """
 
 from __future__ import annotations
@@ -23,119 +26,91 @@ import sys
 import time
 
 import jax
-import jax.numpy as jnp
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.sparse import lil_matrix
 
 import h2loop  # noqa: F401
 from h2loop import params
-from h2loop.core import Scenario, SolverOptions
+from h2loop.core import Scenario, Step
 from h2loop.models.reformer import march
 from h2loop.sim import simulate
+from h2loop.sim.solvers import ROS3
 from h2loop.systems import reformer as ref
 
 from .common import print_table, record, timed
+from .reformer_baselines import JaxModel, closed_loop, cvode_open_loop, scipy_open_loop
 
 RTOL, ATOL = 1e-6, 1e-10
+OPEN = "reformer open loop +10% F_E, 1000 s, 1 s ticks"
 
 
-def _sparsity(plant):
-    sizes, far = plant.block_structure()
-    off = np.concatenate([[0], np.cumsum(sizes)])
-    S = lil_matrix((off[-1], off[-1]), dtype=bool)
-    for b in range(len(sizes)):
-        for c in (b, b - 1, far[b]):
-            if c >= 0:
-                S[off[b] : off[b + 1], off[c] : off[c + 1]] = True
-    return S.tocsr()
+def _best(fn, repeat=2):
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
 
 
-def scipy_closed_loop(system, horizon):
-    """The structure-1 loop with scipy BDF between 1 s ticks; returns (F_H2, F_CO, F_E, F_W) at the end."""
-    plant, ctrl = system.plant, system.controllers[0]
+def open_loop(plant, model, recs, with_baselines):
     p = plant.params
-    f = jax.jit(lambda x, u: plant.f(0.0, x, u, p))
-    g = jax.jit(lambda x, u: plant.g(0.0, x, u, p))
-    cp = {k: np.asarray(v) for k, v in ctrl.params.items()}
-    S = _sparsity(plant)
-    x = np.asarray(plant.initial_state(p))
-    u = np.asarray(p["u_nom"]).copy()
-    idx = [plant.input_index(v.name) for v in ctrl.outputs]
-    I = np.zeros(2)
-    ts = ctrl.sample_time
-    n = int(round(horizon / ts))
-    sig = system.signals
-    for k in range(n + 1):
-        t = k * ts
-        y = np.asarray(g(x, u))
-        r = np.array([float(sig[ref.REFERENCES[0]](t)), float(sig[ref.REFERENCES[1]](t))])
-        e = r - y[:2]
-        v = cp["u0"] + cp["kp"] * e + cp["ki"] * I
-        uc = np.clip(v, cp["u_min"], cp["u_max"])
-        wind = ((v > cp["u_max"]) & (e * cp["ki"] > 0)) | ((v < cp["u_min"]) & (e * cp["ki"] < 0))
-        I = np.where(wind, I, I + ts * e)
-        u[idx] = uc
-        if k == n:
-            break
-        uu = jnp.asarray(u)
-        sol = solve_ivp(
-            lambda _t, z, uu=uu: np.asarray(f(z, uu)),
-            (t, t + ts),
-            x,
-            method="BDF",
-            rtol=RTOL,
-            atol=ATOL,
-            jac_sparsity=S,
-        )
-        if not sol.success:
-            raise RuntimeError(f"scipy BDF failed at t = {t}: {sol.message}")
-        x = sol.y[:, -1]
-    return np.array([y[0], y[1], u[0], u[1]])
+    u = np.asarray(p["u_nom"]) * np.array([1.1, 1, 1, 1, 1, 1])
+    sig = {v.name: float(u[i]) for i, v in enumerate(plant.inputs)}
+    sig["F_E"] = Step(0.0, float(p["u_nom"][0]), float(u[0]))
+    cols = [v.label for v in plant.states]
+    ours = {}
+    for label, carry in (("h2loop ROS3 (state carried)", True), ("h2loop ROS3 (restarted)", False)):
+        sc = Scenario(1000.0, sig, solver=ROS3(RTOL, ATOL, carry=carry), tick=1.0)
+        first, best, tr = timed(lambda sc=sc: simulate(plant, None, sc), repeat=3)
+        ours[carry] = np.stack([tr[c] for c in cols], axis=1)
+        recs.append(record(OPEN, label, best, first - best))
+    x0, t_out = np.asarray(plant.initial_state(p)), np.arange(1001.0)
+    diff = np.max(np.abs(ours[True] - ours[False]) / (np.abs(ours[False]) + ATOL / RTOL))
+    recs[-1]["max_rel_diff_carried"] = float(diff)
+    if not with_baselines:
+        return
+    h2 = recs[-2]["wall_s"]
+    for label, fn in (("SUNDIALS CVODE (sparse)", cvode_open_loop), ("scipy BDF (sparse jac)", scipy_open_loop)):
+        wall, ys = _best(lambda fn=fn: fn(model, x0, u, t_out, RTOL, ATOL))
+        rel = np.max(np.abs(ys - ours[True]) / (np.abs(ys) + ATOL / RTOL))
+        recs.append(record(OPEN, label, wall, None, h2loop_ratio=h2 / wall, max_rel_diff=float(rel)))
 
 
-def main(horizon: float = 15000.0, with_scipy: bool = True):
-    ps = params.load("garcia2012")
-    system = ref.build(ps)
+def closed(system, model, horizon, recs, with_baselines):
+    plant = system.plant
+    sc = Scenario(horizon, dict(system.signals), solver=ROS3(RTOL, ATOL))
+    first, best, tr = timed(lambda: simulate(plant, system.controllers, sc), repeat=1)
+    ours = np.array([tr[k][-1] for k in ("F_H2 [mol/s]", "F_CO [mol/s]", "F_E [mol/s]", "F_W [mol/s]")])
+    wl = f"reformer S1 closed loop {horizon:g} s, 1 s ticks"
+    recs.append(record(wl, "h2loop ROS3", best, first - best))
+    if not with_baselines:
+        return
+    for label, backend in (("SUNDIALS CVODE (tstop)", "cvode"), ("scipy BDF (first step carried)", "scipy")):
+        wall, theirs = _best(lambda b=backend: closed_loop(model, system, horizon, RTOL, ATOL, b), repeat=1)
+        recs.append(record(wl, label, wall, None, h2loop_ratio=best / wall,
+                           max_rel_diff=float(np.max(np.abs(ours / theirs - 1)))))
+
+
+def main(horizon: float = 1000.0, with_baselines: bool = True):
+    system = ref.build(params.load("garcia2012"))
     plant = system.plant
     p = plant.params
     recs = []
-
     ss = jax.jit(lambda u: march(u, p, plant.nodes)[0])
     first, best, _ = timed(lambda: ss(p["u_nom"] * 1.001).block_until_ready(), repeat=20)
     recs.append(record("reformer steady state (N=15, 285 states)", "h2loop march (jit)", best, first - best))
-
-    sc = Scenario(horizon, dict(system.signals), solver=SolverOptions("rosenbrock", rtol=RTOL, atol=ATOL))
-    first, best, tr = timed(lambda: simulate(plant, system.controllers, sc), repeat=1)
-    ours = np.array(
-        [tr["F_H2 [mol/s]"][-1], tr["F_CO [mol/s]"][-1], tr["F_E [mol/s]"][-1], tr["F_W [mol/s]"][-1]]
-    )
-    wl = f"reformer S1 closed loop {horizon:g} s, 1 s ticks"
-    recs.append(record(wl, "h2loop rosenbrock (block)", best, first - best))
-    if with_scipy:
-        t0 = time.perf_counter()
-        theirs = scipy_closed_loop(system, horizon)
-        wall = time.perf_counter() - t0
-        recs.append(
-            record(
-                wl,
-                "scipy BDF + jac_sparsity",
-                wall,
-                None,
-                speedup_h2loop=wall / best,
-                max_rel_diff=float(np.max(np.abs(ours / theirs - 1))),
-            )
-        )
+    model = JaxModel(plant) if with_baselines else None
+    open_loop(plant, model, recs, with_baselines)
+    closed(system, model, horizon, recs, with_baselines)
     print_table(recs)
-    if with_scipy:
-        print(
-            f"h2loop / scipy speed-up: {recs[-1]['speedup_h2loop']:.2f}x; final outputs and moves agree to "
-            f"{recs[-1]['max_rel_diff']:.2e} relative"
-        )
+    for r in recs:
+        if "h2loop_ratio" in r:
+            print(f"{r['workload']}: h2loop / {r['implementation']} = {r['h2loop_ratio']:.2f}x "
+                  f"(max relative difference {r['max_rel_diff']:.1e})")
     return recs
 
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    h = float(args[args.index("--horizon") + 1]) if "--horizon" in args else 15000.0
-    main(h, "--no-scipy" not in args)
+    h = float(args[args.index("--horizon") + 1]) if "--horizon" in args else 1000.0
+    main(h, "--no-baselines" not in args)

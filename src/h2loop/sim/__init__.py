@@ -3,6 +3,8 @@
 Imports :mod:`h2loop.core` only, never a concrete model.
 """
 
+from .reduce import Reduced as Reduced
+from .reduce import batch_reduce as batch_reduce
 from .simulate import batch as batch
 from .simulate import simulate as simulate
 from .simulate import stack as stack

@@ -8,8 +8,10 @@ At every base tick ``t_n = n·T``:
    earlier ones among ``r``); the others hold their outputs;
 4. the plant inputs ``u_n`` are assembled by name (controller outputs, else signals) and held on
    ``[t_n, t_{n+1})``; the sample ``(t_n, x_n, u_n, g(t_n, x_n, u_n), ...)`` is logged (``t_n⁺``);
-5. the plant is integrated to ``t_{n+1}``.
+5. the plant is integrated to ``t_{n+1}`` by the plan's solver (:class:`~h2loop.core.AbstractSolver`), whose
+   state rides in the loop's carry (:class:`LoopCarry`) from tick to tick.
 
+With ``plan.reductions`` the rows are not logged: each updates the running reductions (:mod:`.reductions`).
 Ticks run under ``lax.scan`` (in small blocks, see :func:`_ticks_per_block`); the last tick ``n = N`` updates and
 logs without integrating.
 """
@@ -23,10 +25,11 @@ import jax.numpy as jnp
 
 from ..core import fastmath
 from ..core.solver import SolverStatus
+from . import reductions as rd
 from .plan import Plan
 from .solvers import RK4
 
-__all__ = ["run", "LoopCarry"]
+__all__ = ["run", "run_reduced", "LoopCarry"]
 
 STATUS_MESSAGES = {s.value: s.message for s in SolverStatus}
 """Status code → what it means and what to try (:class:`~h2loop.core.SolverStatus`)."""
@@ -42,6 +45,7 @@ class LoopCarry(NamedTuple):
     solver: object  # the solver's state (:meth:`AbstractSolver.advance`)
     status: jax.Array | None  # worst SolverStatus so far (None: checked on the logged rows after the loop)
     fail: jax.Array | None  # first failing tick, -1 for none
+    acc: tuple | None  # running reductions (:mod:`.reductions`), None when none are asked for
 
 
 def run(plant, controllers, signals, pp, cps, plan: Plan):
@@ -50,18 +54,22 @@ def run(plant, controllers, signals, pp, cps, plan: Plan):
     Traced with the vectorisable ``log``/``cos`` of :mod:`h2loop.core.fastmath` when ``plan.batched``.
     """
     with fastmath.vector_math(plan.batched):
-        return _run(plant, controllers, signals, pp, cps, plan)
+        rows, status, fail, _ = _run(plant, controllers, signals, pp, cps, plan)
+    return rows, status, fail
 
 
-def _run(plant, controllers, signals, pp, cps, plan: Plan):
-    solver = plan.solver.batched() if plan.batched else plan.solver
-    tick = plan.tick
+def run_reduced(plant, controllers, signals, pp, cps, plan: Plan):
+    """Run one simulation logging nothing; return ``(values, status, fail_tick)`` of ``plan.reductions``."""
+    with fastmath.vector_math(plan.batched):
+        _, status, fail, values = _run(plant, controllers, signals, pp, cps, plan)
+    return values, status, fail
+
+
+def _updater(plant, controllers, signals, pp, cps, plan: Plan):
+    """``update(n, x, u_prev, held, cstates) -> (u, held, cstates, row)``: steps 1-4 of the tick (module doc)."""
+    tick, input_names = plan.tick, plan.input_names
     state_names = [v.name for v in plant.states]
     output_names = [v.name for v in plant.outputs]
-    input_names = plan.input_names
-
-    def sample_signals(t):
-        return {name: signals[name](t) for name in plan.signal_names}
 
     def measure(t, x, u):
         y = dict(zip(state_names, x, strict=True))
@@ -71,7 +79,7 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
 
     def update(n, x, u_prev, held, cstates):
         t = n * tick
-        r = sample_signals(t)
+        r = {name: signals[name](t) for name in plan.signal_names}
         y, _ = measure(t, x, u_prev)
         bus = dict(r)
         new_held, new_states = [], []
@@ -94,70 +102,93 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
         row = jnp.concatenate([jnp.reshape(t, (1,)), x, u, out, jnp.asarray(extra, dtype=float).reshape(-1)])
         return u, new_held, new_states, row
 
-    # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
-    # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
-    check_rows = isinstance(solver, RK4) and plan.log_every == 1
+    return update
 
-    def tick_fn(c: LoopCarry, n):
-        u, held, cstates, row = update(n, c.x, c.u, c.held, c.cstates)
-        x1, sstate, st = solver.advance(plant, n * tick, tick, c.x, u, pp, c.solver)
-        if check_rows:
-            return LoopCarry(x1, u, held, cstates, sstate, None, None), row
-        bad = jnp.where(jnp.all(jnp.isfinite(x1)), SolverStatus.OK, SolverStatus.NONFINITE)
-        st = jnp.maximum(st, bad.astype(jnp.int32))
-        fail = jnp.where((c.fail < 0) & (st > 0), n, c.fail).astype(jnp.int32)
-        return LoopCarry(x1, u, held, cstates, sstate, jnp.maximum(c.status, st), fail), row
 
-    x0 = plant.initial_state(pp)
-    x0 = jnp.asarray(x0, dtype=float)
+def _initial_carry(plant, controllers, signals, pp, cps, plan: Plan, solver, check_rows: bool) -> LoopCarry:
+    x0 = jnp.asarray(plant.initial_state(pp), dtype=float)
     for idx, value in plan.initial:
         x0 = x0.at[idx].set(value)
     held0 = [c.initial_output(cp) for c, cp in zip(controllers, cps, strict=True)]
     held0 = [{v.name: jnp.asarray(h[v.name], dtype=float) for v in c.outputs}
              for c, h in zip(controllers, held0, strict=True)]
     cstates0 = [c.init(cp) for c, cp in zip(controllers, cps, strict=True)]
-    bus0 = sample_signals(jnp.zeros(()))
+    bus0 = {name: signals[name](jnp.zeros(())) for name in plan.signal_names}
     for h in held0:
         bus0.update(h)
-    u0 = jnp.stack([jnp.asarray(bus0[name], dtype=float) for name in input_names]) if input_names \
+    u0 = jnp.stack([jnp.asarray(bus0[name], dtype=float) for name in plan.input_names]) if plan.input_names \
         else jnp.zeros((0,))
-    s0 = solver.init(plant, jnp.zeros(()), x0, u0, pp)
-    carry = LoopCarry(x0, u0, held0, cstates0, s0, None, None)
+    acc = None if plan.reductions is None else rd.acc_init(plan.reductions)
+    carry = LoopCarry(x0, u0, held0, cstates0, solver.init(plant, jnp.zeros(()), x0, u0, pp), None, None, acc)
     if not check_rows:
         carry = carry._replace(status=jnp.zeros((), jnp.int32), fail=jnp.asarray(-1, jnp.int32))
+    return carry
 
-    L = plan.log_every
-    n_blocks = plan.n_ticks // L
-    B = _ticks_per_block(plan)
-    if L == 1 and B:
-        def ticks(carry, b):
-            return jax.lax.scan(tick_fn, carry, b * B + jnp.arange(B))
 
-        carry, rows = jax.lax.scan(ticks, carry, jnp.arange(plan.n_ticks // B))
-        rows = rows.reshape(plan.n_ticks, len(plan.columns))
-    elif L == 1:
-        carry, rows = jax.lax.scan(tick_fn, carry, jnp.arange(plan.n_ticks))
-    else:
-        def block(carry, b):
-            def inner(c, j):
-                c2, row = tick_fn(c[0], b * L + j)
-                return (c2, jnp.where(j == 0, row, c[1])), None
+def _run(plant, controllers, signals, pp, cps, plan: Plan):
+    solver = plan.solver.batched() if plan.batched else plan.solver
+    tick, red = plan.tick, plan.reductions
+    update = _updater(plant, controllers, signals, pp, cps, plan)
+    # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
+    # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
+    check_rows = isinstance(solver, RK4) and plan.log_every == 1 and red is None
 
-            (carry, row), _ = jax.lax.scan(inner, (carry, jnp.zeros(len(plan.columns))), jnp.arange(L))
-            return carry, row
+    def tick_fn(c: LoopCarry, n):
+        u, held, cstates, row = update(n, c.x, c.u, c.held, c.cstates)
+        x1, sstate, st = solver.advance(plant, n * tick, tick, c.x, u, pp, c.solver)
+        acc = None if red is None else rd.acc_update(red, c.acc, row, tick, n)
+        if check_rows:
+            return LoopCarry(x1, u, held, cstates, sstate, None, None, acc), row
+        bad = jnp.where(jnp.all(jnp.isfinite(x1)), SolverStatus.OK, SolverStatus.NONFINITE)
+        st = jnp.maximum(st, bad.astype(jnp.int32))
+        fail = jnp.where((c.fail < 0) & (st > 0), n, c.fail).astype(jnp.int32)
+        return LoopCarry(x1, u, held, cstates, sstate, jnp.maximum(c.status, st), fail, acc), \
+            (row if red is None else None)
 
-        carry, rows = jax.lax.scan(block, carry, jnp.arange(n_blocks))
+    carry = _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows)
+    carry, rows = _scan(tick_fn, carry, plan)
     *_, last = update(jnp.asarray(plan.n_ticks), carry.x, carry.u, carry.held, carry.cstates)
-    rows = jnp.concatenate([rows, last[None, :]], axis=0)
     if check_rows:
-        bad = ~jnp.all(jnp.isfinite(rows[1:, 1:1 + len(state_names)]), axis=1)
+        rows = jnp.concatenate([rows, last[None, :]], axis=0)
+        bad = ~jnp.all(jnp.isfinite(rows[1:, 1:1 + len(plant.states)]), axis=1)
         status = jnp.zeros((), jnp.int32)
         fail = jnp.where(jnp.any(bad), jnp.argmax(bad), -1).astype(jnp.int32)
     else:
         status, fail = carry.status, carry.fail
-    bad = jnp.where(jnp.all(jnp.isfinite(rows)), SolverStatus.OK, SolverStatus.NONFINITE)
-    status = jnp.maximum(status, bad.astype(jnp.int32))
-    return rows, status, fail
+    values = None
+    if red is None:
+        rows = rows if check_rows else jnp.concatenate([rows, last[None, :]], axis=0)
+        finite = jnp.all(jnp.isfinite(rows))
+    else:
+        acc = rd.acc_update(red, carry.acc, last, tick, plan.n_ticks)
+        values = rd.acc_values(red, acc, plan.n_ticks * tick)
+        finite = jnp.all(jnp.isfinite(values))
+    status = jnp.maximum(status, jnp.where(finite, SolverStatus.OK, SolverStatus.NONFINITE).astype(jnp.int32))
+    return rows, status, fail, values
+
+
+def _scan(tick_fn, carry, plan: Plan):
+    """Run ``tick_fn`` over the ticks ``0 … N−1``; return the carry and the logged rows (None when reducing)."""
+    L = plan.log_every
+    B = _ticks_per_block(plan)
+    if plan.reductions is not None or (L == 1 and not B):
+        return jax.lax.scan(tick_fn, carry, jnp.arange(plan.n_ticks))
+    if L == 1:
+        def ticks(carry, b):
+            return jax.lax.scan(tick_fn, carry, b * B + jnp.arange(B))
+
+        carry, rows = jax.lax.scan(ticks, carry, jnp.arange(plan.n_ticks // B))
+        return carry, rows.reshape(plan.n_ticks, len(plan.columns))
+
+    def block(carry, b):
+        def inner(c, j):
+            c2, row = tick_fn(c[0], b * L + j)
+            return (c2, jnp.where(j == 0, row, c[1])), None
+
+        (carry, row), _ = jax.lax.scan(inner, (carry, jnp.zeros(len(plan.columns))), jnp.arange(L))
+        return carry, row
+
+    return jax.lax.scan(block, carry, jnp.arange(plan.n_ticks // L))
 
 
 def _ticks_per_block(plan: Plan) -> int:

@@ -11,6 +11,7 @@ import math
 from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario, ratio
 from ..core.solver import AbstractSolver
+from .reductions import Reductions
 from .solvers import RK4, from_options
 
 __all__ = ["Plan", "make_plan"]
@@ -34,6 +35,8 @@ class Plan:
     """Traced for a batch of designs (``vmap``): the right-hand side's invariants are left to XLA's hoisting
     (over a batch they are contiguous vectors) instead of packed (:mod:`.hoist`), and ``log``/``cos`` of
     :mod:`h2loop.core.fastmath` take their vectorisable form."""
+    reductions: Reductions | None = None
+    """Running reductions computed in the loop instead of logged rows (:mod:`.reductions`)."""
 
     @property
     def method(self) -> str:

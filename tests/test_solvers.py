@@ -1,0 +1,130 @@
+"""The solver objects (h2loop.sim.solvers): one interface, used inside and outside the engine.
+
+Oracles: the Rosenbrock order conditions (Hairer & Wanner IV, Table 7.1); the matrix exponential (exact
+solution of a linear plant with held inputs); scipy's solve_ivp BDF at rtol 1e-10 on the reformer.
+"""
+
+import dataclasses
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+import scipy.linalg
+from scipy.integrate import solve_ivp
+
+from h2loop import params
+from h2loop.core import SOLVERS, AbstractSolver, ParameterError, Scenario, SolverOptions, SolverStatus, Step
+from h2loop.models import LinearPlant
+from h2loop.models.reformer import ReformerPlant
+from h2loop.sim import simulate, status_message
+from h2loop.sim.solvers import BY_NAME, RK4, ROS3, ROS3_TABLEAU, Dopri5, Kvaerno5, Tsit5, from_options
+from h2loop.systems.reformer import plant_params
+
+A = np.array([[-1.0, 0.0], [49.0, -50.0]])
+B = np.array([[1.0], [0.0]])
+
+
+def test_ros3_tableau_satisfies_its_order_conditions():
+    """Oracle: the order conditions of Rosenbrock methods up to order 3 (b) and 2 (embedded b̂), HW IV.7."""
+    res = ROS3_TABLEAU.residuals()
+    assert len(res) == 2 + 4 + 2  # consistency of α_i, γ_i; b: orders 1, 2, 3 (two trees); b̂: orders 1, 2
+    assert max(abs(r) for r in res.values()) < 1e-13
+    m = list(ROS3_TABLEAU.m)
+    m[1] *= 1 + 1e-9  # one wrong digit
+    with pytest.raises(ParameterError, match="order-condition"):
+        dataclasses.replace(ROS3_TABLEAU, m=tuple(m))
+
+
+def test_every_scenario_file_name_maps_to_a_solver_class():
+    """Oracle: core.SOLVERS is the vocabulary of scenario files; each name builds the solver named so."""
+    assert set(BY_NAME) == set(SOLVERS)
+    for name in SOLVERS:
+        s = from_options(SolverOptions(name, rtol=1e-7))
+        assert isinstance(s, AbstractSolver) and s.name == name
+    assert from_options(SolverOptions("rk4", step=0.01)) == RK4(0.01)
+    assert from_options(ROS3(1e-5)) == ROS3(1e-5)
+
+
+def test_status_messages_say_what_to_do():
+    """Oracle: every SolverStatus has a message; status_message maps the codes batch() returns."""
+    assert SolverStatus.OK.message == "ok" == status_message(0)
+    assert "max_steps" in SolverStatus.STEP_LIMIT.message and "NaN" in status_message(2)
+
+
+def _exact(x0, us, dt):
+    xs, x = [], np.asarray(x0)
+    for u in us:
+        M = scipy.linalg.expm(np.block([[A, B], [np.zeros((1, 3))]]) * dt)
+        x = M[:2, :2] @ x + M[:2, 2:] @ np.atleast_1d(u)
+        xs.append(x)
+    return np.array(xs)
+
+
+SOLVER_OBJECTS = [RK4(1e-3), Tsit5(1e-10, 1e-12), Dopri5(1e-10, 1e-12), Kvaerno5(1e-10, 1e-12),
+                  ROS3(1e-9, 1e-12), ROS3(1e-9, 1e-12, carry=False)]
+
+
+@pytest.mark.parametrize("solver", SOLVER_OBJECTS, ids=lambda s: f"{type(s).__name__}-{getattr(s, 'carry', '')}")
+def test_solver_advances_any_plant_outside_the_engine(solver):
+    """Oracle: the matrix exponential of dx/dt = Ax + Bu with u held per interval (exact ZOH), 1e-7.
+
+    The calls a composite plant makes per component: init once, then advance interval by interval, the input
+    changing between intervals (and held for several), the solver state threaded through.
+    """
+    plant = LinearPlant(A, B, np.eye(2), inputs=[("u", "-")])
+    p = plant.params
+    us = [1.0, 1.0, 1.0, -0.5, -0.5, 2.0, 2.0, 2.0]
+    dt = 0.25
+    adv = eqx.filter_jit(lambda t0, x, u, s: solver.advance(plant, t0, dt, x, u, p, s))
+    x = jnp.array([0.3, -0.2])
+    s = solver.init(plant, 0.0, x, jnp.array([us[0]]), p)
+    xs = []
+    for k, u in enumerate(us):
+        x, s, st = adv(jnp.asarray(k * dt), x, jnp.array([u]), s)
+        assert int(st) == SolverStatus.OK
+        xs.append(np.asarray(x))
+    np.testing.assert_allclose(np.array(xs), _exact([0.3, -0.2], us, dt), rtol=1e-7, atol=1e-9)
+
+
+def test_ros3_carried_state_continues_and_restarts_when_the_caller_changes_x():
+    """Oracle: the matrix exponential. With u held the carried solver steps past an interval's end (its state
+    lies ahead of the returned time); a state changed by the caller restarts it from that state."""
+    plant = LinearPlant(A, B, np.eye(2), inputs=[("u", "-")])
+    p, solver, u = plant.params, ROS3(1e-9, 1e-12), jnp.array([1.0])
+    adv = eqx.filter_jit(lambda t0, x, s: solver.advance(plant, t0, 0.05, x, u, p, s))
+    x = jnp.array([0.3, -0.2])
+    s = solver.init(plant, 0.0, x, u, p)
+    ahead = []
+    for k in range(40):
+        x, s, _ = adv(jnp.asarray(k * 0.05), x, s)
+        ahead.append(float(s.t) > float(s.t_out) + 1e-9)
+    assert any(ahead)  # it stepped past an interval's end and interpolated
+    np.testing.assert_allclose(x, _exact([0.3, -0.2], [1.0] * 40, 0.05)[-1], rtol=1e-7)
+    x2, _, _ = adv(jnp.asarray(2.0), x + jnp.array([0.1, 0.0]), s)
+    np.testing.assert_allclose(x2, _exact(np.asarray(x) + [0.1, 0.0], [1.0], 0.05)[-1], rtol=1e-7)
+
+
+def test_ros3_carried_equals_restarted_and_scipy_on_the_reformer():
+    """Oracle: scipy solve_ivp BDF (exact Jacobian, rtol 1e-10) on the 76-state reformer (4 nodes per stage),
+    +10 % ethanol step, 1 s ticks over 30 s; the carried and the restarted ROS3 agree with it and each other."""
+    p = {k: jnp.asarray(v, dtype=float) for k, v in plant_params(params.load("garcia2012")).items()}
+    plant = ReformerPlant(p, 4, "285")
+    u0 = np.asarray(p["u_nom"])
+    sig = {v.name: float(u0[i]) for i, v in enumerate(plant.inputs)}
+    sig["F_E"] = Step(0.0, u0[0], 1.1 * u0[0])
+    u = jnp.asarray(u0 * np.array([1.1, 1, 1, 1, 1, 1]))
+    fj = jax.jit(lambda z: plant.f(0.0, z, u, p))
+    jj = jax.jit(jax.jacfwd(lambda z: plant.f(0.0, z, u, p)))
+    x0 = np.asarray(plant.initial_state(p))
+    ref = solve_ivp(lambda t, z: np.asarray(fj(z)), (0, 30), x0, method="BDF", rtol=1e-10, atol=1e-15,
+                    jac=lambda t, z: np.asarray(jj(z)), t_eval=np.arange(31.0)).y.T
+    runs = {}
+    for carry in (True, False):
+        tr = simulate(plant, None, Scenario(30.0, sig, solver=ROS3(1e-8, 1e-13, carry=carry), tick=1.0))
+        runs[carry] = np.stack([tr[v.label] for v in plant.states], axis=1)
+    scale = np.abs(ref).max(axis=0)
+    for carry, xs in runs.items():
+        assert np.max(np.abs(xs - ref) / scale) < 2e-6, carry
+    assert np.max(np.abs(runs[True] - runs[False]) / scale) < 2e-6
