@@ -19,22 +19,68 @@ from h2loop.core import SOLVERS, AbstractSolver, ParameterError, Scenario, Solve
 from h2loop.models import LinearPlant
 from h2loop.models.reformer import ReformerPlant
 from h2loop.sim import simulate, status_message
-from h2loop.sim.solvers import BY_NAME, RK4, ROS3, ROS3_TABLEAU, Dopri5, Kvaerno5, Tsit5, from_options
+from h2loop.sim.solvers import (
+    BY_NAME,
+    RK4,
+    ROS3,
+    ROS3_TABLEAU,
+    ROS34PW2,
+    ROS34PW2_TABLEAU,
+    Dopri5,
+    Kvaerno5,
+    Tsit5,
+    from_options,
+)
 from h2loop.systems.reformer import plant_params
 
 A = np.array([[-1.0, 0.0], [49.0, -50.0]])
 B = np.array([[1.0], [0.0]])
 
 
-def test_ros3_tableau_satisfies_its_order_conditions():
+@pytest.mark.parametrize("tab", [ROS3_TABLEAU, ROS34PW2_TABLEAU], ids=lambda t: t.name)
+def test_rosenbrock_tableaus_satisfy_their_order_conditions(tab):
     """Oracle: the order conditions of Rosenbrock methods up to order 3 (b) and 2 (embedded b̂), HW IV.7."""
-    res = ROS3_TABLEAU.residuals()
+    res = tab.residuals()
     assert len(res) == 2 + 4 + 2  # consistency of α_i, γ_i; b: orders 1, 2, 3 (two trees); b̂: orders 1, 2
     assert max(abs(r) for r in res.values()) < 1e-13
-    m = list(ROS3_TABLEAU.m)
+    m = list(tab.m)
     m[1] *= 1 + 1e-9  # one wrong digit
     with pytest.raises(ParameterError, match="order-condition"):
-        dataclasses.replace(ROS3_TABLEAU, m=tuple(m))
+        dataclasses.replace(tab, m=tuple(m))
+
+
+def _fixed_steps(tab, h, n, W):
+    """``n`` steps of ``h`` of the tableau's stage formula (as the solvers run it) with the matrix ``W(x)``."""
+    A_, C_, m, _, _, _ = tab.dense()
+    x = np.array([1.0, 0.5])
+    for _ in range(n):
+        M, K = np.eye(2) / (h * tab.gamma) - W(x), np.zeros((tab.stages, 2))
+        for i in range(tab.stages):
+            K[i] = np.linalg.solve(M, _fnl(x + A_[i] @ K) + (C_[i] @ K) / h)
+        x = x + m @ K
+    return x
+
+
+def _fnl(x):
+    return np.array([-x[0] ** 2 + np.sin(x[1]), -2 * x[1] + x[0] * x[1]])
+
+
+def _jnl(x):
+    return np.array([[-2 * x[0], np.cos(x[1])], [x[1], -2 + x[0]]])
+
+
+@pytest.mark.parametrize("W", [_jnl, lambda x: 0.5 * _jnl(x) + 0.3 * np.eye(2), lambda x: np.zeros((2, 2))],
+                         ids=["exact", "scaled", "zero"])
+def test_ros34pw2_keeps_order_3_with_any_matrix_in_place_of_the_jacobian(W):
+    """Oracle: the observed convergence order (log2 of the error ratio at halved steps) of a nonlinear ODE on
+    [0, 1] against a fine exact-Jacobian run: 3 for the W-method whatever ``W`` (Rang & Angermann 2005), which
+    is why it may keep an old Jacobian; ROS3 (a Rosenbrock, not a W-method) falls to order 1 with a wrong one."""
+    ref = _fixed_steps(ROS34PW2_TABLEAU, 1 / 4096, 4096, _jnl)
+    err = [np.abs(_fixed_steps(ROS34PW2_TABLEAU, 1 / n, n, W) - ref).max() for n in (32, 64, 128)]
+    assert all(2.9 < np.log2(err[i] / err[i + 1]) < 3.2 for i in range(2))
+    if W is not _jnl:
+        e3 = [np.abs(_fixed_steps(ROS3_TABLEAU, 1 / n, n, W) - ref).max() for n in (64, 128)]
+        assert np.log2(e3[0] / e3[1]) < 1.2
 
 
 def test_every_scenario_file_name_maps_to_a_solver_class():
@@ -63,7 +109,7 @@ def _exact(x0, us, dt):
 
 
 SOLVER_OBJECTS = [RK4(1e-3), Tsit5(1e-10, 1e-12), Dopri5(1e-10, 1e-12), Kvaerno5(1e-10, 1e-12),
-                  ROS3(1e-9, 1e-12), ROS3(1e-9, 1e-12, carry=False)]
+                  ROS3(1e-9, 1e-12), ROS3(1e-9, 1e-12, carry=False), ROS34PW2(1e-9, 1e-12)]
 
 
 @pytest.mark.parametrize("solver", SOLVER_OBJECTS, ids=lambda s: f"{type(s).__name__}-{getattr(s, 'carry', '')}")
@@ -108,7 +154,8 @@ def test_ros3_carried_state_continues_and_restarts_when_the_caller_changes_x():
 
 def test_ros3_carried_equals_restarted_and_scipy_on_the_reformer():
     """Oracle: scipy solve_ivp BDF (exact Jacobian, rtol 1e-10) on the 76-state reformer (4 nodes per stage),
-    +10 % ethanol step, 1 s ticks over 30 s; the carried and the restarted ROS3 agree with it and each other."""
+    +10 % ethanol step, 1 s ticks over 30 s; the carried and the restarted ROS3 and ROS34PW2 (Jacobian kept
+    over steps and ticks) agree with it and the two ROS3 with each other."""
     p = {k: jnp.asarray(v, dtype=float) for k, v in plant_params(params.load("garcia2012")).items()}
     plant = ReformerPlant(p, 4, "285")
     u0 = np.asarray(p["u_nom"])
@@ -121,9 +168,10 @@ def test_ros3_carried_equals_restarted_and_scipy_on_the_reformer():
     ref = solve_ivp(lambda t, z: np.asarray(fj(z)), (0, 30), x0, method="BDF", rtol=1e-10, atol=1e-15,
                     jac=lambda t, z: np.asarray(jj(z)), t_eval=np.arange(31.0)).y.T
     runs = {}
-    for carry in (True, False):
-        tr = simulate(plant, None, Scenario(30.0, sig, solver=ROS3(1e-8, 1e-13, carry=carry), tick=1.0))
-        runs[carry] = np.stack([tr[v.label] for v in plant.states], axis=1)
+    for key, solver in ((True, ROS3(1e-8, 1e-13)), (False, ROS3(1e-8, 1e-13, carry=False)),
+                        ("W", ROS34PW2(1e-8, 1e-13))):
+        tr = simulate(plant, None, Scenario(30.0, sig, solver=solver, tick=1.0))
+        runs[key] = np.stack([tr[v.label] for v in plant.states], axis=1)
     scale = np.abs(ref).max(axis=0)
     for carry, xs in runs.items():
         assert np.max(np.abs(xs - ref) / scale) < 2e-6, carry

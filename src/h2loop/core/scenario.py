@@ -16,10 +16,11 @@ from .solver import AbstractSolver
 
 __all__ = ["Scenario", "SolverOptions", "SOLVERS"]
 
-SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock")
+SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock", "ros34pw2")
 """Solver names of scenario files: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff);
-adaptive linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured).
-Each names a solver class of :mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``, ``Kvaerno5``, ``ROS3``)."""
+adaptive linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured);
+the Rosenbrock-W ROS34PW2, which keeps its Jacobian over many steps. Each names a solver class of
+:mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``, ``Kvaerno5``, ``ROS3``, ``ROS34PW2``)."""
 
 
 @dataclasses.dataclass(frozen=True)

@@ -4,8 +4,8 @@ A solver is an immutable equinox module (its settings: step, tolerances, step li
 pair, as a controller is ``init``/``step``: the state it carries from one interval to the next (a step size, a
 Jacobian, the last step for interpolation) lives in a pytree that the caller threads through, so the same solver
 object runs under ``lax.scan`` over ticks and ``jax.vmap`` over designs. The concrete solvers live in
-:mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``, ``Kvaerno5``, ``ROS3``); :class:`SolverStatus` is the
-outcome of one interval.
+:mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``, ``Kvaerno5``, ``ROS3``, ``ROS34PW2``);
+:class:`SolverStatus` is the outcome of one interval.
 """
 
 from __future__ import annotations

@@ -8,6 +8,7 @@ class          method                                                  scenario-
 ``Dopri5``     Dormand-Prince 5(4), adaptive explicit (diffrax)       ``"dopri5"``
 ``Kvaerno5``   Kværnø 5(4) ESDIRK, adaptive implicit (diffrax)        ``"kvaerno5"``
 ``ROS3``       Rosenbrock ROS3, adaptive linearly implicit, block     ``"rosenbrock"``
+``ROS34PW2``   Rosenbrock-W, Jacobian kept over steps and ticks       ``"ros34pw2"``
 =============  =====================================================  ==================
 
 A scenario takes a solver object (``Scenario(..., solver=ROS3(rtol=1e-6))``) or, as scenario files do, a
@@ -21,11 +22,13 @@ from ...core.scenario import SolverOptions
 from ...core.solver import AbstractSolver
 from .rk4 import RK4 as RK4
 from .ros3 import ROS3 as ROS3
+from .rosw import ROS34PW2 as ROS34PW2
 from .tableau import ROS3_TABLEAU as ROS3_TABLEAU
+from .tableau import ROS34PW2_TABLEAU as ROS34PW2_TABLEAU
 from .tableau import RosenbrockTableau as RosenbrockTableau
 
-__all__ = ["RK4", "Tsit5", "Dopri5", "Kvaerno5", "ROS3", "RosenbrockTableau", "ROS3_TABLEAU", "from_options",
-           "BY_NAME"]
+__all__ = ["RK4", "Tsit5", "Dopri5", "Kvaerno5", "ROS3", "ROS34PW2", "RosenbrockTableau", "ROS3_TABLEAU",
+           "ROS34PW2_TABLEAU", "from_options", "BY_NAME"]
 
 
 def _diffrax(name):
@@ -43,6 +46,7 @@ BY_NAME = {
     "dopri5": _diffrax("Dopri5"),
     "kvaerno5": _diffrax("Kvaerno5"),
     "rosenbrock": lambda o: ROS3(o.rtol, o.atol, o.max_steps),
+    "ros34pw2": lambda o: ROS34PW2(o.rtol, o.atol, o.max_steps),
 }
 """Scenario-file solver name → the solver built from :class:`~h2loop.core.SolverOptions`."""
 

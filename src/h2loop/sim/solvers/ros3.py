@@ -45,6 +45,7 @@ class ROS3State(NamedTuple):
     t_out: jax.Array  # end of the last interval and the state returned there
     x_out: jax.Array
     started: jax.Array
+    n_steps: jax.Array  # steps tried so far (accepted and rejected), for diagnostics
 
 
 class ROS3(AbstractSolver):
@@ -74,7 +75,7 @@ class ROS3(AbstractSolver):
         lin = (tuple(jnp.zeros((pat.nb, pat.m, pat.m)) for _ in range(3)), jnp.zeros_like(x0), jnp.zeros_like(x0))
         no = jnp.asarray(False)
         return ROS3State(z, x0, lin, no, z, x0, jnp.zeros_like(x0), jnp.asarray(jnp.inf), jnp.asarray(u, float), z,
-                         x0, no)
+                         x0, no, jnp.asarray(0))
 
     def advance(self, plant, t0, dt, x, u, p, state):
         pat = block_pattern(plant, len(plant.states))
@@ -106,7 +107,7 @@ class ROS3(AbstractSolver):
         x1 = jnp.where(t > t1 + tol_t, _hermite(t_prev, x_prev, f_prev, t, y, lin[1], t1), y)
         x1 = plant.constrain(x1, p)
         new = ROS3State(t, y, lin, lin_ok, t_prev, x_prev, f_prev, h, jnp.asarray(u, float), t1, x1,
-                        jnp.asarray(True))
+                        jnp.asarray(True), s.n_steps + i)
         status = jnp.where(done, SolverStatus.OK, SolverStatus.STEP_LIMIT).astype(jnp.int32)
         return x1, new, status
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from ...core.errors import ParameterError
 
-__all__ = ["RosenbrockTableau", "ROS3_TABLEAU"]
+__all__ = ["RosenbrockTableau", "ROS3_TABLEAU", "ROS34PW2_TABLEAU"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,6 +87,29 @@ class RosenbrockTableau:
         G = np.linalg.inv(Ginv)
         return A @ G, G, np.asarray(self.m) @ G, (np.asarray(self.m) - np.asarray(self.e)) @ G
 
+    @classmethod
+    def from_classical(cls, name, alpha, Gamma, b, b_hat, order):
+        """The tableau from the untransformed ``α`` (strictly lower), ``Γ`` (lower, diagonal γ), ``b``, ``b̂``."""
+        alpha, G = np.asarray(alpha, float), np.asarray(Gamma, float)
+        Ginv = np.linalg.inv(G)
+        A = alpha @ Ginv
+        C = np.diag(1.0 / np.diag(G)) - Ginv
+        m = np.asarray(b, float) @ Ginv
+        e = (np.asarray(b, float) - np.asarray(b_hat, float)) @ Ginv
+        s = len(b)
+        rows = lambda M: tuple(tuple(float(v) for v in M[i, :i]) for i in range(s))  # noqa: E731
+        return cls(name, float(G[0, 0]), rows(A), rows(C), tuple(m.tolist()), tuple(e.tolist()),
+                   tuple(alpha.sum(axis=1).tolist()), tuple(G.sum(axis=1).tolist()), order)
+
+    def dense(self):
+        """``(A, C, m, e, alpha, gammas)`` as numpy arrays (``A``, ``C`` of shape (s, s), zero on and above the
+        diagonal), for a stage loop."""
+        s = self.stages
+        A, C = np.zeros((s, s)), np.zeros((s, s))
+        for i in range(s):
+            A[i, :i], C[i, :i] = self.a[i], self.c[i]
+        return A, C, np.asarray(self.m), np.asarray(self.e), np.asarray(self.alpha), np.asarray(self.gammas)
+
     def residuals(self) -> dict:
         """Residual of each order condition of ``b`` (up to :attr:`order`) and ``b̂`` (up to order − 1)."""
         alpha, G, b, bh = self.classical()
@@ -123,3 +146,23 @@ ROS3_TABLEAU = RosenbrockTableau(
 )
 """ROS3 of Sandu et al. (1997), Atmos. Environ. 31, 3459 (KPP ``Ros3``): 3 stages, order 3 (embedded 2),
 L-stable; stage 3 reuses the right-hand side of stage 2."""
+
+
+_g = 4.3586652150845900e-01
+ROS34PW2_TABLEAU = RosenbrockTableau.from_classical(
+    "ROS34PW2",
+    alpha=[[0, 0, 0, 0],
+           [8.7173304301691801e-01, 0, 0, 0],
+           [8.4457060015369423e-01, -1.1299064236484185e-01, 0, 0],
+           [0, 0, 1.0, 0]],
+    Gamma=[[_g, 0, 0, 0],
+           [-8.7173304301691801e-01, _g, 0, 0],
+           [-9.0338057013044082e-01, 5.4180672388095326e-02, _g, 0],
+           [2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, _g]],
+    b=[2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, _g],
+    b_hat=[3.7810903145819369e-01, -9.6042292212423178e-02, 0.5, 2.1793326075422950e-01],
+    order=3,
+)
+"""ROS34PW2 of Rang & Angermann (2005), BIT Numer. Math. 45, 761: a Rosenbrock-W method, 4 stages, order 3
+(embedded 2), L-stable and stiffly accurate; its order holds with an approximate Jacobian ``W`` (a W-method),
+so ``W`` and its factorisation may be kept over many steps."""
