@@ -85,6 +85,10 @@ class AbstractSolver(eqx.Module):
     def advance(self, plant, t0, dt: float, x, u, p, state):
         """``(x1, state, status)``: the plant advanced from ``(t0, x)`` to ``t0 + dt`` with ``u`` held."""
 
+    def check(self, plant) -> None:
+        """Raise a clear :class:`~h2loop.core.H2loopError` when this solver cannot advance ``plant`` (called
+        before tracing, so the error names the plant and the setting); by default every plant is accepted."""
+
     def batched(self) -> AbstractSolver:
         """The form traced for a batch of designs (``jax.vmap``); by default the solver itself."""
         return self

@@ -3,6 +3,7 @@
 Imports :mod:`h2loop.core` only, never a concrete model.
 """
 
+from .outputs import output_columns as output_columns
 from .reduce import Reduced as Reduced
 from .reduce import batch_reduce as batch_reduce
 from .simulate import batch as batch

@@ -90,6 +90,7 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
         initial.append((known_states[name], float(value)))
 
     solver = from_options(scenario.solver)
+    solver.check(plant)
     cols = ["time [s]"] + [v.label for v in plant.states] + [v.label for v in plant.inputs]
     cols += [v.label for v in plant.outputs]
     seen = set(cols)

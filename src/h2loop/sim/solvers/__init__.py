@@ -9,6 +9,8 @@ class          method                                                  scenario-
 ``Kvaerno5``   Kværnø 5(4) ESDIRK, adaptive implicit (diffrax)        ``"kvaerno5"``
 ``ROS3``       Rosenbrock ROS3, adaptive linearly implicit, block     ``"rosenbrock"``
 ``ROS34PW2``   Rosenbrock-W, Jacobian kept over steps and ticks       ``"ros34pw2"``
+``Multirate``  groups of a composite's components, each its own       ``[[simulation.groups]]``
+               solver, the other groups' states held (Jacobi)
 =============  =====================================================  ==================
 
 A scenario takes a solver object (``Scenario(..., solver=ROS3(rtol=1e-6))``) or, as scenario files do, a
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 from ...core.scenario import SolverOptions
 from ...core.solver import AbstractSolver
+from .multirate import Multirate as Multirate
 from .rk4 import RK4 as RK4
 from .ros3 import ROS3 as ROS3
 from .rosw import ROS34PW2 as ROS34PW2
@@ -27,7 +30,7 @@ from .tableau import ROS3_TABLEAU as ROS3_TABLEAU
 from .tableau import ROS34PW2_TABLEAU as ROS34PW2_TABLEAU
 from .tableau import RosenbrockTableau as RosenbrockTableau
 
-__all__ = ["RK4", "Tsit5", "Dopri5", "Kvaerno5", "ROS3", "ROS34PW2", "RosenbrockTableau", "ROS3_TABLEAU",
+__all__ = ["RK4", "Tsit5", "Dopri5", "Kvaerno5", "ROS3", "ROS34PW2", "Multirate", "RosenbrockTableau", "ROS3_TABLEAU",
            "ROS34PW2_TABLEAU", "from_options", "BY_NAME"]
 
 
@@ -59,7 +62,10 @@ def from_options(solver) -> AbstractSolver:
         from ...core.errors import H2loopError
 
         raise H2loopError(f"solver must be an AbstractSolver or SolverOptions, not {type(solver).__name__}")
-    return BY_NAME[solver.method](solver)
+    main = BY_NAME[solver.method](solver)
+    if not solver.groups:
+        return main
+    return Multirate(tuple((names, BY_NAME[o.method](o)) for names, o in solver.groups), rest=main)
 
 
 def __getattr__(name):
