@@ -107,6 +107,27 @@ def linearize(plant: AbstractPlant, x0, u0=None, params=None, *, t: float = 0.0,
     Returns
     -------
     LinearSystem
+
+    See Also
+    --------
+    find_operating_point : the equilibrium to linearise at.
+    steady_state_gain, frequency_response : what the linear model gives.
+
+    Examples
+    --------
+    Two cascaded lags ``x' = -x + u``, ``z' = -2z + 2x`` (``h2loop.connect``), observed at ``z``:
+
+    >>> import h2loop
+    >>> from h2loop.analysis import linearize, steady_state_gain
+    >>> from h2loop.models import LinearPlant
+    >>> a = LinearPlant([[-1.0]], [[1.0]], states=[("x", "-")], inputs=[("u", "-")])
+    >>> b = LinearPlant([[-2.0]], [[2.0]], states=[("z", "-")], inputs=[("w", "-")])
+    >>> ab = h2loop.connect({"a": a, "b": b}, [("a.x", "b.w")])
+    >>> sys = linearize(ab, [0.0, 0.0], [0.0], outputs=["b.z"])
+    >>> sys.A.tolist(), sys.B.tolist(), sys.C.tolist()
+    ([[-1.0, 0.0], [2.0, -2.0]], [[1.0], [0.0]], [[0.0, 1.0]])
+    >>> steady_state_gain(sys).tolist()
+    [[1.0]]
     """
     if hasattr(x0, "x") and hasattr(x0, "u"):
         x0, u0 = x0.x, x0.u if u0 is None else u0

@@ -111,6 +111,24 @@ def find_operating_point(plant: AbstractPlant, u0, x_guess=None, params=None, *,
     Returns
     -------
     OperatingPoint
+
+    See Also
+    --------
+    linearize : the linear model at the operating point found.
+
+    Examples
+    --------
+    Two cascaded lags with unit gains: the input that holds ``z`` at 0.5 is 0.5, and so is ``x``:
+
+    >>> import h2loop
+    >>> from h2loop.analysis import find_operating_point
+    >>> from h2loop.models import LinearPlant
+    >>> a = LinearPlant([[-1.0]], [[1.0]], states=[("x", "-")], inputs=[("u", "-")])
+    >>> b = LinearPlant([[-2.0]], [[2.0]], states=[("z", "-")], inputs=[("w", "-")])
+    >>> ab = h2loop.connect({"a": a, "b": b}, [("a.x", "b.w")])
+    >>> op = find_operating_point(ab, [1.0], fix_outputs={"b.z": 0.5}, free_inputs=["a.u"])
+    >>> op.converged, op.u.round(12).tolist(), op.x.round(12).tolist()
+    (True, [0.5], [0.5, 0.5])
     """
     p = plant.params if params is None else params
     n, m = len(plant.states), len(plant.inputs)

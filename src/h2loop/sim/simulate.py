@@ -105,6 +105,27 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
     ------
     SimulationError
         When the solver fails or the state becomes non-finite; the message says when and what to try.
+
+    See Also
+    --------
+    batch : the same run for many parameter sets at once.
+    h2loop.sim.solvers : the solver objects a scenario may take.
+
+    Examples
+    --------
+    A first-order lag ``x' = -x + u`` after a unit step, against ``1 - exp(-t)``:
+
+    >>> import math
+    >>> import h2loop
+    >>> from h2loop.core import Scenario, SolverOptions, Step
+    >>> from h2loop.models import LinearPlant
+    >>> lag = LinearPlant([[-1.0]], [[1.0]], states=[("x", "-")], inputs=[("u", "-")])
+    >>> sc = Scenario(5.0, {"u": Step(0.0, 0.0, 1.0)}, solver=SolverOptions("rk4", step=0.01), tick=0.1)
+    >>> tr = h2loop.simulate(lag, None, sc)
+    >>> tr.names
+    ('time [s]', 'x [-]', 'u [-]', 'y1 [-]')
+    >>> len(tr.t), bool(abs(tr["x [-]"][-1] - (1 - math.exp(-5.0))) < 1e-9)
+    (51, True)
     """
     if scenario is None:
         raise H2loopError("simulate() needs a scenario")
@@ -128,6 +149,29 @@ def batch(plant, controller=None, scenario: Scenario | None = None, *, plant_par
     ``plant_params`` and/or ``controller_params`` carry a leading axis of length N on every leaf (see
     :func:`stack`); the one not given is shared by all designs. Failed designs are not raised: their status
     (``Trajectory.status``, 0 = ok) says what went wrong (:func:`status_message`).
+
+    See Also
+    --------
+    simulate : one run; stack : parameter sets stacked into one batched pytree;
+    h2loop.sim.batch_reduce : maxima, means, finals and integrals per design without logging every tick.
+
+    Examples
+    --------
+    The lag ``x' = a x + u`` for ``a = -1`` and ``a = -2``: finals ``1 - exp(-5)`` and ``(1 - exp(-10)) / 2``.
+
+    >>> import numpy as np
+    >>> import h2loop
+    >>> from h2loop.core import Scenario, SolverOptions, Step
+    >>> from h2loop.models import LinearPlant
+    >>> from h2loop.sim import stack
+    >>> lag = LinearPlant([[-1.0]], [[1.0]], states=[("x", "-")], inputs=[("u", "-")])
+    >>> designs = stack([{**lag.params, "A": np.array([[-a]])} for a in (1.0, 2.0)])
+    >>> sc = Scenario(5.0, {"u": Step(0.0, 0.0, 1.0)}, solver=SolverOptions("rk4", step=0.01), tick=0.1)
+    >>> tr = h2loop.batch(lag, None, sc, plant_params=designs)
+    >>> tr.batch_size, tr.status.tolist()
+    (2, [0, 0])
+    >>> np.round(tr["x [-]"][:, -1], 6).tolist()
+    [0.993262, 0.499977]
     """
     if scenario is None:
         raise H2loopError("batch() needs a scenario")
