@@ -60,11 +60,13 @@ class AbstractSolver(eqx.Module):
       on the whole interval (shape ``(n_inputs,)``), ``p`` the plant's parameter pytree. ``advance`` returns the
       state at ``t0 + dt`` after :meth:`~h2loop.core.AbstractPlant.constrain`, the new solver state and a
       :class:`SolverStatus` code (``int32``).
-    - The solver state is a cache: the result never depends on it beyond the solver's tolerance. A solver may
-      reuse what it carries (step size, Jacobian, a step already taken past ``t0``) only when the call continues
-      the previous one, i.e. the same ``t0`` as the previous call's end, the same ``x`` as it returned and the
-      same ``u``; otherwise it restarts from ``(t0, x)``. So a caller may change ``x`` or ``u`` between calls (an
-      event, a coupling update) without telling the solver.
+    - The solver state is a cache: the result never depends on it beyond the solver's tolerance. What depends
+      on the exact state and inputs (a step already taken past ``t0``, the Jacobian at the current point of a
+      Rosenbrock method) a solver reuses only when the call continues the previous one, i.e. the same ``t0`` as
+      the previous call's end, the same ``x`` as it returned and the same ``u``; otherwise it restarts from
+      ``(t0, x)``. What only steers its cost (a step size; for a W-method, whose order holds with any matrix in
+      place of the Jacobian, an older Jacobian) it may keep across any call. So a caller may change ``x`` or
+      ``u`` between calls (an event, a coupling update) without telling the solver.
     - ``init`` and ``advance`` are pure and traceable: no Python control flow on traced values, no side effects;
       the state has the same structure and shapes after every call (``lax.scan`` carries it). A failure is
       reported through the status, never raised, so one failing design of a batch leaves the others running.
