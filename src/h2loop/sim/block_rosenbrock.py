@@ -20,8 +20,8 @@ on block ``far[b]`` (an earlier block, −1 for none). Then
   greedy colouring of column blocks whose row footprints do not overlap (a reactor chain needs 2 colours, one
   more for a far dependency);
 - ``M`` is block lower-triangular: the diagonal blocks are inverted together (a batched small inverse) and
-  every linear solve is a block forward substitution, one ``lax.scan`` step per block, so a step costs
-  O(n m²) instead of the O(n³) of a dense LU. Blocks are padded to the largest size.
+  every linear solve is a block forward substitution (one ``lax.scan`` step per block, or unrolled), so a
+  step costs O(n m²) instead of the O(n³) of a dense LU. Blocks are padded to the largest size.
 
 A plant without ``block_structure`` is one dense block (plain Rosenbrock with a dense inverse).
 """
@@ -142,13 +142,23 @@ def _factor(blocks, hg, pat: BlockPattern):
     return Minv, Minv @ L, Minv @ Fb
 
 
-def _solve(fac, rhs, pat: BlockPattern):
-    """Solve ``M k = rhs`` (M = I/(hγ) − J, block lower-triangular) by block forward substitution."""
+def _solve(fac, rhs, pat: BlockPattern, unroll: bool = False):
+    """Solve ``M k = rhs`` (M = I/(hγ) − J, block lower-triangular) by block forward substitution.
+
+    ``unroll``: one static slice per block instead of a ``lax.scan`` over blocks, whose every iteration reads
+    and writes the whole carried array: on the reformer's 45 blocks a ROS34PW2 run takes about 0.56× the time
+    (bitwise the same numbers), its compilation about 1.3× (measured in one process, CPU time)."""
     Minv, G, H = fac
     r = jnp.concatenate([rhs, jnp.zeros((1,))])[jnp.asarray(pat.pad_idx)]
     c = jnp.einsum("bij,bj->bi", Minv, r)
     if pat.nb == 1:
         return c.reshape(-1)[jnp.asarray(pat.unpad_pos)]
+    if unroll:
+        ks = []
+        for b in range(pat.nb):
+            k = c[b] if b == 0 else c[b] + G[b] @ ks[b - 1]
+            ks.append(k if pat.far[b] < 0 else k + H[b] @ ks[pat.far[b]])
+        return jnp.concatenate(ks)[jnp.asarray(pat.unpad_pos)]
     has_far = any(f >= 0 for f in pat.far)
 
     def body(K, xs):

@@ -32,6 +32,7 @@ from .tableau import ROS34PW2_TABLEAU
 __all__ = ["ROS34PW2", "ROSWState"]
 
 TAB = ROS34PW2_TABLEAU
+UNROLL = 128  # block substitutions unrolled up to this many blocks (faster runs, longer compilation)
 
 
 class ROSWState(NamedTuple):
@@ -152,7 +153,7 @@ def _stages(f, pat, t, x, h, fac, dfdt):
     def body(K, i):
         F = f(t + al5[i] * h, x + A5[i] @ K)
         rhs = F + (C5[i] @ K) / h + (h * g5[i]) * dfdt
-        K = jax.lax.cond(i < s, lambda: K.at[i].set(_solve(fac, rhs, pat)), lambda: K)
+        K = jax.lax.cond(i < s, lambda: K.at[i].set(_solve(fac, rhs, pat, unroll=pat.nb <= UNROLL)), lambda: K)
         return K, F
 
     K, Fs = jax.lax.scan(body, jnp.zeros((s, x.shape[0])), jnp.arange(s + 1))
