@@ -14,6 +14,7 @@ from h2loop.core import H2loopError, Scenario, SolverOptions, Step
 from h2loop.core.composite_blocks import composite_blocks
 from h2loop.io.scenario_file import scenario_from_dict
 from h2loop.models import LinearPlant
+from h2loop.sim.solvers import RK4, ROS3, Multirate, from_options
 
 
 def _ab():
@@ -100,6 +101,23 @@ def test_multirate_coupling_error_is_first_order_in_the_tick():
     one = SolverOptions("rk4", step=1e-3, groups=((("a", "b"), SolverOptions("rk4", step=1e-3)),))
     tr = h2loop.simulate(ab, None, Scenario(5.0, {"a.u": Step(0.0, 0.0, 1.0)}, tick=0.1, solver=one))
     np.testing.assert_allclose(tr["b.z [-]"], _exact(tr.t), atol=1e-12)
+
+
+def test_multirate_is_a_solver_object():
+    """Oracle: the same Jacobi scheme with a fine RK4 in the group (the held-input problem solved to 1e-12),
+    to ROS3's tolerance; the options' route: SolverOptions with groups builds the same Multirate object and
+    the same numbers, bitwise. A group may carry a stiff solver's state (ROS3) while the rest takes RK4 steps."""
+    ab = _ab()
+    opts = SolverOptions("rk4", step=1e-3, groups=((("b",), SolverOptions("rosenbrock", rtol=1e-8, atol=1e-12)),))
+    direct = Multirate(((("b",), ROS3(1e-8, 1e-12, 4096)),), rest=RK4(1e-3))
+    assert from_options(opts) == direct
+    fine = Multirate(((("b",), RK4(1e-4)),), rest=RK4(1e-3))
+    runs = [h2loop.simulate(ab, None, Scenario(5.0, {"a.u": Step(0.0, 0.0, 1.0)}, tick=0.05, solver=s))
+            for s in (opts, direct, fine)]
+    np.testing.assert_array_equal(runs[0]["b.z [-]"], runs[1]["b.z [-]"])
+    np.testing.assert_allclose(runs[1]["b.z [-]"], runs[2]["b.z [-]"], atol=1e-7)
+    with pytest.raises(H2loopError, match=r"in no group.*rest="):
+        h2loop.simulate(ab, None, Scenario(1.0, {"a.u": 1.0}, tick=0.1, solver=Multirate(((("b",), RK4()),))))
 
 
 def test_groups_are_validated():

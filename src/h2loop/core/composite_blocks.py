@@ -18,7 +18,7 @@ def composite_blocks(comp):
     structured = {}
     for c in names:
         plant = comp.components[c]
-        bs = plant.block_structure() if hasattr(plant, "block_structure") else None
+        bs = plant.block_structure()
         n = len(plant.states)
         if bs is not None:
             s, f = bs

@@ -12,19 +12,25 @@ from collections.abc import Mapping
 
 from .errors import ParameterError
 from .signal import AbstractSignal, Constant
+from .solver import AbstractSolver
 
 __all__ = ["Scenario", "SolverOptions", "SOLVERS"]
 
-SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock", "cosim")
-"""Solver names: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff); adaptive
-linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured); the
-plant's own co-simulation tick scheme (a plant with ``tick_advance``, e.g. the ethanol chain, whose components
-advance each with their own steps between ticks)."""
+SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock", "ros34pw2", "cosim")
+"""Solver names of scenario files: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff);
+adaptive linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured);
+the Rosenbrock-W ROS34PW2, which keeps its Jacobian over many steps; the plant's own co-simulation tick scheme
+(a plant with ``tick_advance``, e.g. the ethanol chain, whose components advance each with their own steps
+between ticks). Each names a solver class of :mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``,
+``Kvaerno5``, ``ROS3``, ``ROS34PW2``, ``PlantTicks``)."""
 
 
 @dataclasses.dataclass(frozen=True)
 class SolverOptions:
-    """How the plant is integrated between ticks.
+    """How the plant is integrated between ticks, by name, as scenario files say it.
+
+    The engine builds the solver object it names (:func:`h2loop.sim.solvers.from_options`); a scenario may
+    also take a solver object directly.
 
     Parameters
     ----------
@@ -38,8 +44,8 @@ class SolverOptions:
         Most steps an adaptive method may take within one tick before it reports failure.
     groups : tuple of (tuple of str, SolverOptions)
         Multirate co-simulation of a composite plant: each group of components (by name) advanced by its own
-        solver between ticks, the other groups' states held (:mod:`h2loop.sim.multirate`); the components in
-        no group are advanced together by this solver. Empty: the whole plant with this solver.
+        solver between ticks, the other groups' states held (:class:`h2loop.sim.solvers.Multirate`); the
+        components in no group are advanced together by this solver. Empty: the whole plant with this solver.
     """
 
     method: str = "rk4"
@@ -79,8 +85,9 @@ class Scenario:
         Schedules by name. A plant input with the same name, not written by a controller, is driven by it.
     initial_state : mapping of str to float
         States to start from, by name; the others start at the plant's ``initial_state``.
-    solver : SolverOptions
-        Integration method and tolerances.
+    solver : SolverOptions or AbstractSolver
+        Integration method and tolerances: options naming a solver, or a solver object
+        (e.g. ``h2loop.sim.solvers.ROS3(rtol=1e-6)``).
     log_interval : float or None
         Interval of the logged samples [s]; a whole multiple of the base tick. ``None``: every tick.
     tick : float or None
@@ -93,7 +100,7 @@ class Scenario:
     duration: float
     signals: Mapping[str, AbstractSignal] = dataclasses.field(default_factory=dict)
     initial_state: Mapping[str, float] = dataclasses.field(default_factory=dict)
-    solver: SolverOptions = dataclasses.field(default_factory=SolverOptions)
+    solver: SolverOptions | AbstractSolver = dataclasses.field(default_factory=SolverOptions)
     log_interval: float | None = None
     tick: float | None = None
     units: Mapping[str, str] = dataclasses.field(default_factory=dict)
@@ -101,6 +108,8 @@ class Scenario:
     def __post_init__(self):
         if not (isinstance(self.duration, int | float) and 0 < self.duration <= 1e9):
             raise ParameterError("simulation.duration", self.duration, "(0, 1e9] s")
+        if not isinstance(self.solver, SolverOptions | AbstractSolver):
+            raise ParameterError("solver", type(self.solver).__name__, "a SolverOptions or an AbstractSolver")
         sig = {k: (v if isinstance(v, AbstractSignal) else Constant(float(v))) for k, v in self.signals.items()}
         object.__setattr__(self, "signals", sig)
         for name, v in (("log_interval", self.log_interval), ("tick", self.tick)):

@@ -11,6 +11,9 @@ import math
 from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario, ratio
 from ..core.signal_units import signal_label, signal_units
+from ..core.solver import AbstractSolver
+from .reductions import Reductions
+from .solvers import RK4, from_options
 
 __all__ = ["Plan", "make_plan", "MAX_TICKS", "MAX_VALUES"]
 
@@ -31,21 +34,26 @@ class Plan:
     multiples: tuple[int, ...]
     signal_names: tuple[str, ...]
     input_names: tuple[str, ...]
-    method: str
-    steps_per_tick: int
-    rtol: float
-    atol: float
-    max_steps: int
+    solver: AbstractSolver
     columns: tuple[str, ...]
     extra_keys: tuple[str, ...]
     initial: tuple[tuple[int, float], ...]
-    groups: tuple = ()
-    """Multirate groups ``((component names), (method, steps_per_tick, rtol, atol, max_steps))`` (empty: the
-    whole plant with one solver); see :mod:`.multirate`."""
     batched: bool = False
     """Traced for a batch of designs (``vmap``): the right-hand side's invariants are left to XLA's hoisting
     (over a batch they are contiguous vectors) instead of packed (:mod:`.hoist`), and ``log``/``cos`` of
     :mod:`h2loop.core.fastmath` take their vectorisable form."""
+    reductions: Reductions | None = None
+    """Running reductions computed in the loop instead of logged rows (:mod:`.reductions`)."""
+
+    @property
+    def method(self) -> str:
+        """The solver's name."""
+        return self.solver.name
+
+    @property
+    def steps_per_tick(self) -> int | None:
+        """Fixed steps per tick (RK4), else ``None``."""
+        return self.solver.steps(self.tick) if isinstance(self.solver, RK4) else None
 
 
 def make_plan(plant, controllers, scenario: Scenario) -> Plan:
@@ -88,8 +96,8 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
             raise ParameterError(f"initial.{name}", value, "a finite number")
         initial.append((known_states[name], float(value)))
 
-    opts = scenario.solver
-    steps_per_tick = max(1, math.ceil(tick / opts.step * (1 - 1e-12)))
+    solver = from_options(scenario.solver)
+    solver.check(plant)
     cols = ["time [s]"] + [v.label for v in plant.states] + [v.label for v in plant.inputs]
     cols += [v.label for v in plant.outputs]
     seen = set(cols)
@@ -112,11 +120,8 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
         dup = sorted({c for c in cols if cols.count(c) > 1})
         raise H2loopError(f"{type(plant).__name__}: duplicate signal labels {dup}")
     _check_size(n_ticks, log_every, tick, scenario, len(cols))
-    groups = tuple((tuple(names), (o.method, max(1, math.ceil(tick / o.step * (1 - 1e-12))), o.rtol, o.atol,
-                                   o.max_steps)) for names, o in opts.groups)
-    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, opts.method, steps_per_tick,
-                opts.rtol, opts.atol, opts.max_steps, tuple(cols), tuple(extra_keys),
-                tuple(initial), groups)
+    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, solver, tuple(cols),
+                tuple(extra_keys), tuple(initial))
 
 
 def _check_size(n_ticks, log_every, tick, scenario, n_columns):
