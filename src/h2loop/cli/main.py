@@ -1,4 +1,4 @@
-"""The ``h2loop`` command: run, params, reproduce, study, sweep, demo.
+"""The ``h2loop`` command: run, params, reproduce, study, sweep, demo, route.
 
 User mistakes (bad files, keys, values) print one line ``h2loop: error: ...`` and exit with status 2, with no
 traceback and nothing written to ``--out``.
@@ -75,6 +75,9 @@ def _parser() -> argparse.ArgumentParser:
     d.add_argument("--out", default="results", help="output folder (default: results)")
     d.add_argument("--quick", action="store_true", help="reduced runs")
     d.set_defaults(func=_cmd_demo)
+    from .route import add_route_parser
+
+    add_route_parser(sub)
     return p
 
 

@@ -36,8 +36,9 @@ class RouteSchedule(AbstractController):
         Row distances [m], from 0, strictly increasing.
     grade : array (K,)
         Grade of each segment [-].
-    speed_reference : array (K,), optional
-        Speed reference of each segment [m/s]; written as ``speed reference`` when given.
+    speed_reference : array (K,) or (K + 1,), optional
+        Speed reference of each segment [m/s] (past the last row the last segment's), or of each row of a
+        route file (row i on [x_i, x_{i+1}), the last row's value past L); written as ``speed reference``.
     sample_time : float
         [s] (the motor controller's sample time, so the route is sampled every tick).
     """
@@ -57,9 +58,10 @@ class RouteSchedule(AbstractController):
         outs = [Variable("grade", "-", "road grade G(x_n)")]
         if speed_reference is not None:
             v = np.asarray(speed_reference, dtype=float)
-            if v.shape != g.shape or not np.all(np.isfinite(v)):
-                raise ParameterError("route speed reference [m/s]", v.tolist(), f"{g.size} finite values")
-            self.params["speed_reference"] = np.append(v, v[-1])
+            if v.shape not in (g.shape, x.shape) or not np.all(np.isfinite(v)):
+                raise ParameterError("route speed reference [m/s]", v.tolist(),
+                                     f"{g.size} or {x.size} finite values (per segment, or per row)")
+            self.params["speed_reference"] = v if v.shape == x.shape else np.append(v, v[-1])
             outs.append(Variable("speed reference", "m/s", "v_ref(x_n)"))
         self.outputs = tuple(outs)
         self.sample_time = float(sample_time)

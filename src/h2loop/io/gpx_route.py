@@ -53,6 +53,9 @@ def gpx_points(path) -> np.ndarray:
     for i, p in enumerate(pts):
         if p.elevation is None or not math.isfinite(p.elevation):
             raise ScenarioError(f"GPX file {path.name}: point {i} ({p.latitude}, {p.longitude}) has no <ele>")
+        if not (-90.0 <= p.latitude <= 90.0 and -180.0 <= p.longitude <= 180.0):
+            raise ScenarioError(f"GPX file {path.name}: point {i} has lat = {p.latitude!r}, lon = {p.longitude!r}: "
+                                "valid is latitude in [-90, 90] and longitude in [-180, 180] degrees (WGS 84)")
     return np.asarray([(p.latitude, p.longitude, p.elevation) for p in pts], dtype=float)
 
 

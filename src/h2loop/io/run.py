@@ -27,7 +27,7 @@ def prepare(spec: ScenarioSpec, params=None):
     """The system of ``spec`` (or of ``params``, a variant of its set) and the scenario with its signals."""
     from ..systems import build
 
-    system = build(spec.params if params is None else params)
+    system = build(spec.params if params is None else params, spec.distance_signals)
     signals = dict(system.signals) | dict(spec.signals)
     initial = dict(system.initial_state) | dict(spec.scenario.initial_state)
     scenario = dataclasses.replace(spec.scenario, signals=signals, initial_state=initial)

@@ -7,7 +7,8 @@ Format::
     [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
     cells = 40
     [signals.grade]                # replaces the system's default signal of that name
-    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear | table (a file column)
+    kind = "steps"                 # constant | step | steps | ramp | piecewise_linear | table (a file column);
+                                   # route | distance_steps (by distance, io/route_signal.py)
     times = [0.0, 40.0, 80.0]
     values = [0.0, 0.017, 0.026]
     [initial]                      # initial states by name
@@ -147,12 +148,13 @@ class ScenarioSpec:
     signals: dict
     description: str
     source: str
+    distance_signals: dict = dataclasses.field(default_factory=dict)
 
     def system(self):
-        """Build the system the parameter set names, with the file's signals replacing its defaults."""
+        """Build the system the parameter set names, with the file's signals by distance (a user's route)."""
         from ..systems import build
 
-        return build(self.params)
+        return build(self.params, self.distance_signals)
 
 
 def parse_overrides(items) -> dict:
@@ -271,7 +273,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         s = SimulationSection.model_validate(sim)
     except pydantic.ValidationError as e:
         raise _pydantic_error("simulation", e, SimulationSection) from None
-    signals = {}
+    signals, by_distance = {}, {}
     for sig_name, body in (data.get("signals") or {}).items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
@@ -279,6 +281,11 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
             from .table_signal import table_signal
 
             signals[sig_name] = table_signal(sig_name, body, base)
+            continue
+        if body.get("kind") in ("route", "distance_steps"):  # by distance (io/route_signal.py)
+            from .route_signal import route_signal
+
+            by_distance[sig_name] = route_signal(sig_name, body, base)
             continue
         try:
             signals[sig_name] = _signal(sig_name, SignalSection.model_validate(body))
@@ -295,4 +302,4 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
     scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval)
     desc = data.get("description", "")
-    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source)
+    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance)

@@ -149,7 +149,7 @@ def load_sweep(path, overrides: dict | None = None) -> SweepSpec:
                              "next to the sweep file)")
     scen_data, scen_text = read_toml(scen_path, "scenario file")
     base_data = apply_overrides(scen_data, head.set)
-    base = scenario_from_dict(base_data, source=scen_text, name=scen_path.name)
+    base = scenario_from_dict(base_data, source=scen_text, name=scen_path.name, base=scen_path.parent)
     if not head.vary:
         raise ScenarioError(f"{path.name}: needs at least one [vary.\"KEY\"] table")
     if head.method != "grid" and head.samples is None:

@@ -28,6 +28,19 @@ def get_system(name: str):
     return importlib.import_module(SYSTEMS[name])
 
 
-def build(params) -> System:
-    """Build the system a parameter set names, from that set's values."""
-    return get_system(params.system).build(params)
+def build(params, distance_signals=None) -> System:
+    """Build the system a parameter set names, from that set's values.
+
+    ``distance_signals``: a scenario's signals by distance (name → :class:`h2loop.io.route_signal.DistanceSignal`),
+    for a system that declares them in ``DISTANCE_SIGNALS`` (the hybrid bicycle's ``grade``: a user's route).
+    """
+    module = get_system(params.system)
+    if not distance_signals:
+        return module.build(params)
+    for name in distance_signals:
+        if name not in getattr(module, "DISTANCE_SIGNALS", ()):
+            from ..core.errors import ScenarioError
+
+            raise ScenarioError(f"signals.{name}: a signal by distance (a route) needs a system that rides one "
+                                f"(hybrid_bicycle); parameter set {params.name!r} builds system {params.system!r}")
+    return module.build(params, distance_signals)

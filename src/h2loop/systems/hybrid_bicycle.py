@@ -39,6 +39,9 @@ from .hybrid_metrics import metrics
 
 __all__ = ["build", "binding", "strategy", "with_outputs", "finish", "summarize", "OVERVIEW", "FIS_FILE"]
 
+DISTANCE_SIGNALS = ("grade",)
+"""Signals a scenario may give by distance (a user's route replacing ``controller.route``)."""
+
 OVERVIEW = ("speed [m/s]", "distance [m]", "grade [-]", "battery SOC [-]", "bus voltage [V]", "stack power [W]",
             "battery power [W]", "motor power [W]", "hydrogen used [mol]")
 FIS_FILE = "hybrid_ems.fis"
@@ -70,18 +73,25 @@ def binding() -> Binding:
                                (3, (), "controller", PasBus.parameters)])
 
 
-def build(params) -> System:
-    """The hybrid bicycle on the route ``controller.route`` (``controller.route_laps`` times)."""
+def build(params, distance_signals=None) -> System:
+    """The hybrid bicycle on the route ``controller.route`` (``controller.route_laps`` times), or on the user's
+    route of a scenario's ``grade`` signal by distance (``distance_signals["grade"]``, io/route_signal.py)."""
     plant = hybrid_bicycle(params)
-    route = reference_route(params["controller.route"], int(params["controller.route_laps"]))
+    laps = int(params["controller.route_laps"])
+    user = (distance_signals or {}).get("grade")
+    if user is None:
+        route = reference_route(params["controller.route"], laps)
+        x, grade, v_ref = route.distance, route.grade, None
+    else:
+        x, grade, v_ref = user.arrays(laps)
     ts = float(params["controller.sample_time"])
-    rs = RouteSchedule(route.distance, route.grade, sample_time=ts)
+    rs = RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts)
     ems_params = bind(EMS_PARAMETERS, params, "controller")
     ems_params["stack"] = dict(plant.components["stack"].params)
     ems = EnergyManager(ems_params, strategy(params["controller.ems.kind"], params), pem_stack.cell_voltage_rhs,
                         sample_time=float(params["controller.ems.sample_time"]))
     pas = make(PasBus, params, "controller", sample_time=ts, mode=params["controller.pas.mode"])
-    length = route.length
+    length = rs.length
 
     options = {"ts": ts, "te": ems.sample_time, "ramp_limit": float(params["controller.ems.ramp_up"]),
                "v_ref": float(params["controller.speed_reference"])}

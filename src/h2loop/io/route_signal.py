@@ -1,0 +1,119 @@
+"""Signals by distance in a scenario: a user's route for the hybrid bicycle (hybrid.md §6.1, §6.2).
+
+Scenario forms (the ``grade`` signal only; they replace the built-in route ``controller.route``)::
+
+    [signals.grade]
+    kind = "route"
+    file = "routes/my_ride.csv"      # a route file (io/route_file.py), relative to the scenario file
+
+    [signals.grade]
+    kind = "distance_steps"
+    distances = [0.0, 320.0, 730.0, 1140.0]   # K + 1 row distances [m] from 0, strictly increasing; the last
+    values = [0.0, 0.017, 0.026]              # is the route length L. K grades, value i on [x_i, x_{i+1})
+
+Past the last row the grade is 0 (§6.1). A route file's optional ``speed reference [m/s]`` column becomes the
+speed reference by distance (row i on [x_i, x_{i+1}), the last row's value past L). Wind along a route is not
+modelled (the bicycle's head wind is the constant ``plant.air.wind_speed``): a route file whose ``wind [m/s]``
+column is not all zero is refused rather than ignored. ``controller.route_laps`` applies to a user route as to
+a built-in one (a route file through :meth:`Route.laps`, so a file equal to a built-in route rides bit for bit
+the same; distance steps by repeating the segments).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import ParameterError, ScenarioError
+from .route_file import Route, read_route
+
+__all__ = ["DistanceSignal", "route_signal", "KINDS", "SIGNALS"]
+
+KINDS = ("route", "distance_steps")
+SIGNALS = ("grade",)
+"""The signals a scenario may give by distance."""
+_FIELDS = {"route": ("kind", "file"), "distance_steps": ("kind", "distances", "values")}
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DistanceSignal:
+    """A grade (and optional speed reference) by distance: a route file's :class:`Route`, or distance steps."""
+
+    name: str
+    route: Route | None = None
+    distances: np.ndarray | None = None
+    values: np.ndarray | None = None
+
+    def arrays(self, laps: int = 1):
+        """``(distances (K+1,), grade (K,), speed reference (K+1,) or None)`` for ``laps`` laps."""
+        if self.route is not None:
+            r = self.route.laps(laps)
+            return r.distance, r.grade, r.speed_reference
+        x, g = self.distances, self.values
+        if laps == 1:
+            return x, g, None
+        climb = float(np.sum(g * np.diff(x)))
+        if abs(climb) > 1e-9 * max(1.0, float(np.sum(np.abs(g) * np.diff(x)))):
+            raise ScenarioError(f"signals.{self.name}: controller.route_laps = {laps} needs a closed route (net "
+                                f"climb sum(G dx) = 0), this one climbs {climb:g} m")
+        length = x[-1]
+        return (np.concatenate([x] + [x[1:] + k * length for k in range(1, laps)]), np.tile(g, laps), None)
+
+
+def _numbers(name, field, v):
+    from .scenario_file import SIGNAL_LIMIT
+
+    if not isinstance(v, list) or not v:
+        raise ScenarioError(f"signals.{name}.{field} = {v!r}: valid is a non-empty list of numbers")
+    for i, x in enumerate(v):
+        if isinstance(x, bool) or not isinstance(x, int | float):
+            raise ScenarioError(f"signals.{name}.{field}[{i}] = {x!r} is not a number")
+        if not (math.isfinite(x) and abs(x) <= SIGNAL_LIMIT):
+            raise ParameterError(f"signals.{name}.{field}[{i}]", x, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
+    return np.asarray(v, dtype=float)
+
+
+def _from_file(name: str, body: dict, base: Path | None) -> DistanceSignal:
+    if not isinstance(body.get("file"), str):
+        raise ScenarioError(f"signals.{name}: kind 'route' needs 'file' (a route file, e.g. \"routes/ride.csv\")")
+    path = Path(body["file"])
+    if not path.is_absolute():
+        path = (base or Path.cwd()) / path
+    if path.exists() and not path.is_file():
+        raise ScenarioError(f"route file {str(path)!r} is not a regular file (a folder, device or pipe)")
+    route = read_route(path)
+    if route.wind is not None and np.any(route.wind != 0.0):
+        i = int(np.argmax(route.wind != 0.0))
+        raise ScenarioError(f"{path.name}: wind [m/s] = {route.wind[i]:g} at distance {route.distance[i]:g} m: "
+                            "wind along a route is not modelled (use plant.air.wind_speed, a constant head wind)")
+    return DistanceSignal(name, route=route)
+
+
+def _from_steps(name: str, body: dict) -> DistanceSignal:
+    for key in ("distances", "values"):
+        if key not in body:
+            raise ScenarioError(f"signals.{name}: kind 'distance_steps' needs '{key}'")
+    x, g = _numbers(name, "distances", body["distances"]), _numbers(name, "values", body["values"])
+    if x.size < 2 or x[0] != 0.0 or np.any(np.diff(x) <= 0):
+        raise ParameterError(f"signals.{name}.distances", body["distances"],
+                             "at least 2 row distances [m] starting at 0 and strictly increasing")
+    if g.size != x.size - 1:
+        raise ParameterError(f"signals.{name}.values", body["values"],
+                             f"{x.size - 1} values, one per segment between the {x.size} distances")
+    return DistanceSignal(name, distances=x, values=g)
+
+
+def route_signal(name: str, body: dict, base: Path | None) -> DistanceSignal:
+    """The signal of a ``kind = "route"`` or ``"distance_steps"`` section; ``base`` = the scenario's folder."""
+    kind = body["kind"]
+    if name not in SIGNALS:
+        raise ScenarioError(f"signals.{name}: kind {kind!r} (by distance) is for signals "
+                            f"{', '.join(SIGNALS)}; {name!r} takes a signal of time")
+    extra = sorted(set(body) - set(_FIELDS[kind]))
+    if extra:
+        raise ScenarioError(f"signals.{name}: kind {kind!r} does not take {extra}; it takes "
+                            + ", ".join(_FIELDS[kind][1:]))
+    return _from_file(name, body, base) if kind == "route" else _from_steps(name, body)
