@@ -185,3 +185,26 @@ def test_route_import_refuses_bad_files_in_one_line(tmp_path, capsys, kind, mess
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("h2loop: error: ") and re.search(message, err[0])
     assert not out.exists() and [p.name for p in tmp_path.iterdir()] == (["t.gpx"] if kind != "missing" else [])
+
+
+def test_sweep_rides_the_scenarios_route_file(tmp_path):
+    """Oracle: the System contract, a sweep's design equals the run of that design alone; the route file is found
+    relative to the scenario (not the working directory), and the route's length L = 20 m sets the finish."""
+    from h2loop.sweep import load_sweep, run_sweep
+    from h2loop.sweep.dataset import load_results
+
+    (tmp_path / "scen").mkdir()
+    (tmp_path / "scen" / "ramp.csv").write_text("distance [m],elevation [m]\n0,0\n10,0\n20,0.4\n")
+    scen = tmp_path / "scen" / "s.toml"
+    scen.write_text('params = "hybrid_bicycle"\n[signals.grade]\nkind = "route"\nfile = "ramp.csv"\n'
+                    '[simulation]\nduration = 10.0\nsolver = "rk4"\nstep = 0.001\n')
+    sweep = tmp_path / "w.toml"
+    sweep.write_text('scenario = "scen/s.toml"\nchunk_size = 2\n[vary."plant.stack.cells"]\nvalues = [20.0, 40.0]\n')
+    run_sweep(load_sweep(sweep), tmp_path / "out", progress=False)
+    df = load_results(tmp_path / "out").frame
+    assert len(df) == 2 and (df["status"] == "ok").all()
+    for _, row in df.iterrows():
+        _, tr, summary = run_spec(load_scenario(scen, {"plant.stack.cells": row["plant.stack.cells"]}))
+        assert summary["metrics"]["finished"] and tr["distance [m]"][-1] > 20.0
+        for name in ("finish time [s]", "hydrogen [g/km]", "energy balance residual [-]"):
+            assert row[f"metric:{name}"] == pytest.approx(float(summary["metrics"][name]), rel=1e-12, abs=1e-15)
