@@ -208,3 +208,15 @@ def test_sweep_rides_the_scenarios_route_file(tmp_path):
         assert summary["metrics"]["finished"] and tr["distance [m]"][-1] > 20.0
         for name in ("finish time [s]", "hydrogen [g/km]", "energy balance residual [-]"):
             assert row[f"metric:{name}"] == pytest.approx(float(summary["metrics"][name]), rel=1e-12, abs=1e-15)
+
+
+def test_run_command_refuses_a_bad_route_in_one_line(tmp_path, capsys):
+    """Oracle: the CLI contract: ``h2loop run`` on a scenario with a bad route exits 2 with one line and writes
+    nothing; a route file saved with a UTF-8 byte-order mark (spreadsheets) reads as plain UTF-8."""
+    (tmp_path / "bom.csv").write_bytes("\ufeffdistance [m],elevation [m]\n0,0\n10,1\n".encode())
+    np.testing.assert_array_equal(read_route(tmp_path / "bom.csv").grade, [0.1])
+    scen = _scenario(tmp_path, 'kind = "distance_steps"\ndistances = [0.0, 10.0]\nvalues = [0.0, 0.01]\n')
+    assert main(["run", str(scen), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "signals.grade.values" in err[0] and "1 values, one per segment" in err[0]
+    assert not (tmp_path / "out").exists()

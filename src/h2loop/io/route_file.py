@@ -91,7 +91,7 @@ def read_route(path) -> Route:
     """Read and check a route file (module docstring); errors name the file, the line and the label."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a leading byte-order mark is not part of the header
     except (OSError, UnicodeDecodeError) as e:
         raise ScenarioError(f"cannot read route file {path}: {e}") from None
     lines = [(i + 1, s) for i, s in enumerate(text.splitlines()) if s.strip() and not s.lstrip().startswith("#")]
