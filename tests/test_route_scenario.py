@@ -39,7 +39,10 @@ def _assert_same_run(a, b):
     assert set(a[1].columns) == set(b[1].columns)
     for k in b[1].columns:
         np.testing.assert_array_equal(a[1][k], b[1][k], err_msg=k)
-    assert a[2]["metrics"] == b[2]["metrics"]
+    ma, mb = a[2]["metrics"], b[2]["metrics"]
+    assert ma.keys() == mb.keys()
+    for k in mb:  # equal, or both NaN (a metric undefined on this run)
+        assert ma[k] == mb[k] or (isinstance(mb[k], float) and math.isnan(ma[k]) and math.isnan(mb[k])), k
 
 
 def test_user_route_file_equal_to_r1_rides_bit_for_bit_the_same(tmp_path, builtin_run):
@@ -220,3 +223,25 @@ def test_run_command_refuses_a_bad_route_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "signals.grade.values" in err[0] and "1 values, one per segment" in err[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_speed_reference_by_distance_steps_merges_into_the_route(tmp_path):
+    """Oracle: the same route written out by hand. Speed steps 8 m/s on [0, 100), 9 m/s from 100 m (rows
+    0, 100, 200) on the built-in R1 ride bit for bit as a route file with rows 0, 100, 200, 320, 730, 1140, R1's
+    elevations and a speed column 8, 9, 9, 9, 9, 9 (merged rows keep R1's grades; the last value past its rows)."""
+    speed = ('[signals."speed reference"]\nkind = "distance_steps"\ndistances = [0.0, 100.0, 200.0]\n'
+             "values = [8.0, 9.0]\n")
+    steps = tmp_path / "steps.toml"
+    steps.write_text(BUILTIN + "\n" + speed)
+    (tmp_path / "merged.csv").write_text("distance [m],elevation [m],speed reference [m/s]\n0,0,8\n100,0,9\n"
+                                         "200,0,9\n320,0,9\n730,6.97,9\n1140,17.63,9\n")
+    a = run_spec(load_scenario(steps, {"simulation.duration": 35.0}))
+    b = run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "merged.csv"\n'),
+                               {"simulation.duration": 35.0}))
+    _assert_same_run(a, b)
+    x, v = a[1]["distance [m]"], a[1]["speed reference [m/s]"]
+    np.testing.assert_array_equal(v, np.where(x >= 100.0 - 1e-7, 9.0, 8.0))
+    assert x[-1] > 200.0
+    with pytest.raises(ScenarioError, match="already gives a speed reference"):
+        run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "merged.csv"\n' + speed,
+                                         name="both.toml")))

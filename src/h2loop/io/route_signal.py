@@ -1,6 +1,6 @@
 """Signals by distance in a scenario: a user's route for the hybrid bicycle (hybrid.md §6.1, §6.2).
 
-Scenario forms (the ``grade`` signal only; they replace the built-in route ``controller.route``)::
+Scenario forms (``grade``: they replace the built-in route ``controller.route``)::
 
     [signals.grade]
     kind = "route"
@@ -11,12 +11,15 @@ Scenario forms (the ``grade`` signal only; they replace the built-in route ``con
     distances = [0.0, 320.0, 730.0, 1140.0]   # K + 1 row distances [m] from 0, strictly increasing; the last
     values = [0.0, 0.017, 0.026]              # is the route length L. K grades, value i on [x_i, x_{i+1})
 
-Past the last row the grade is 0 (§6.1). A route file's optional ``speed reference [m/s]`` column becomes the
-speed reference by distance (row i on [x_i, x_{i+1}), the last row's value past L). Wind along a route is not
-modelled (the bicycle's head wind is the constant ``plant.air.wind_speed``): a route file whose ``wind [m/s]``
-column is not all zero is refused rather than ignored. ``controller.route_laps`` applies to a user route as to
-a built-in one (a route file through :meth:`Route.laps`, so a file equal to a built-in route rides bit for bit
-the same; distance steps by repeating the segments).
+Past the last row the grade is 0 (§6.1). ``[signals."speed reference"]`` may be ``distance_steps`` too
+(value i on [x_i, x_{i+1}), the last value past its last row), on the built-in route or a user's: the route's
+rows and the speed's rows below L are merged (:func:`with_speed`), so the grades are unchanged. A route file's
+optional ``speed reference [m/s]`` column becomes the speed reference by distance (row i on [x_i, x_{i+1}),
+the last row's value past L; giving both is refused). Wind along a route is not modelled (the bicycle's head
+wind is the constant ``plant.air.wind_speed``): a route file whose ``wind [m/s]`` column is not all zero is
+refused rather than ignored. ``controller.route_laps`` applies to a user route as to a built-in one (a route
+file through :meth:`Route.laps`, so a file equal to a built-in route rides bit for bit the same; distance
+steps by repeating the segments).
 """
 
 from __future__ import annotations
@@ -30,10 +33,10 @@ import numpy as np
 from ..core.errors import ParameterError, ScenarioError
 from .route_file import Route, read_route
 
-__all__ = ["DistanceSignal", "route_signal", "KINDS", "SIGNALS"]
+__all__ = ["DistanceSignal", "route_signal", "with_speed", "KINDS", "SIGNALS"]
 
 KINDS = ("route", "distance_steps")
-SIGNALS = ("grade",)
+SIGNALS = ("grade", "speed reference")
 """The signals a scenario may give by distance."""
 _FIELDS = {"route": ("kind", "file"), "distance_steps": ("kind", "distances", "values")}
 
@@ -109,11 +112,28 @@ def _from_steps(name: str, body: dict) -> DistanceSignal:
 def route_signal(name: str, body: dict, base: Path | None) -> DistanceSignal:
     """The signal of a ``kind = "route"`` or ``"distance_steps"`` section; ``base`` = the scenario's folder."""
     kind = body["kind"]
-    if name not in SIGNALS:
+    if name not in SIGNALS or (name != "grade" and kind == "route"):
         raise ScenarioError(f"signals.{name}: kind {kind!r} (by distance) is for signals "
-                            f"{', '.join(SIGNALS)}; {name!r} takes a signal of time")
+                            f"{'grade' if kind == 'route' else ', '.join(SIGNALS)}; {name!r} takes a signal of "
+                            "time" + (" or distance_steps" if name in SIGNALS else ""))
     extra = sorted(set(body) - set(_FIELDS[kind]))
     if extra:
         raise ScenarioError(f"signals.{name}: kind {kind!r} does not take {extra}; it takes "
                             + ", ".join(_FIELDS[kind][1:]))
     return _from_file(name, body, base) if kind == "route" else _from_steps(name, body)
+
+
+def with_speed(x, grade, v_rows, speed: DistanceSignal):
+    """The route ``(x, grade)`` with the speed reference ``speed`` by distance: ``(x', grade', v' per row)``.
+
+    ``x'`` = the route's rows and the speed's rows below L = ``x[-1]``; each new segment keeps the grade of the
+    route segment holding it and the speed of the speed segment holding it (the last value past its rows).
+    """
+    if v_rows is not None:
+        raise ScenarioError(f"signals.{speed.name}: the route file already gives a speed reference column; "
+                            "give one of the two")
+    xs, vs = speed.distances, speed.values
+    rows = np.union1d(x, xs[xs < x[-1]])
+    seg = np.searchsorted(x, rows[:-1], side="right") - 1
+    v_idx = np.minimum(np.searchsorted(xs, rows, side="right") - 1, vs.size - 1)
+    return rows, np.asarray(grade)[seg], vs[v_idx]

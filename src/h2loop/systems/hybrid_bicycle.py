@@ -39,8 +39,9 @@ from .hybrid_metrics import metrics
 
 __all__ = ["build", "binding", "strategy", "with_outputs", "finish", "summarize", "OVERVIEW", "FIS_FILE"]
 
-DISTANCE_SIGNALS = ("grade",)
-"""Signals a scenario may give by distance (a user's route replacing ``controller.route``)."""
+DISTANCE_SIGNALS = ("grade", "speed reference")
+"""Signals a scenario may give by distance (a user's route replacing ``controller.route``; the speed reference
+along the route)."""
 
 OVERVIEW = ("speed [m/s]", "distance [m]", "grade [-]", "battery SOC [-]", "bus voltage [V]", "stack power [W]",
             "battery power [W]", "motor power [W]", "hydrogen used [mol]")
@@ -84,6 +85,11 @@ def build(params, distance_signals=None) -> System:
         x, grade, v_ref = route.distance, route.grade, None
     else:
         x, grade, v_ref = user.arrays(laps)
+    speed = (distance_signals or {}).get("speed reference")
+    if speed is not None:
+        from ..io.route_signal import with_speed
+
+        x, grade, v_ref = with_speed(x, grade, v_ref, speed)
     ts = float(params["controller.sample_time"])
     rs = RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts)
     ems_params = bind(EMS_PARAMETERS, params, "controller")
