@@ -93,13 +93,11 @@ def test_route_file_grade_by_distance_of_known_segments(tmp_path):
     ('kind = "route"\n', "needs 'file'"),
     ('kind = "route"\nfile = "missing.csv"\n', "cannot read route file"),
     ('kind = "route"\nfile = "r.csv"\ntimes = [0.0]\n', "does not take \\['times'\\]"),
-    ('kind = "route"\nfile = "windy.csv"\n', "wind along a route is not modelled"),
     ('kind = "route"\nfile = "bad.csv"\n', "strictly increase"),
 ])
 def test_bad_user_routes_are_refused(tmp_path, section, message):
     """Oracle: the boundary contract (§6.2 rules; the key, the value and the valid range)."""
     (tmp_path / "r.csv").write_text("distance [m],elevation [m]\n0,0\n10,1\n")
-    (tmp_path / "windy.csv").write_text("distance [m],elevation [m],wind [m/s]\n0,0,0\n10,1,2.5\n")
     (tmp_path / "bad.csv").write_text("distance [m],elevation [m]\n0,0\n10,1\n10,2\n")
     with pytest.raises((ScenarioError, ParameterError), match=message):
         load_scenario(_scenario(tmp_path, section))
@@ -245,3 +243,38 @@ def test_speed_reference_by_distance_steps_merges_into_the_route(tmp_path):
     with pytest.raises(ScenarioError, match="already gives a speed reference"):
         run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "merged.csv"\n' + speed,
                                          name="both.toml")))
+
+
+def test_route_wind_equals_the_constant_wind_parameter(tmp_path, builtin_run):
+    """Oracle: hybrid.md §6.1, drag on v + (v_w + w(x)). R1 with a wind column of 2 m/s on every row rides bit
+    for bit as R1 with plant.air.wind_speed = 2 (v + (0 + 2) = v + (2 + 0)); the wind column is the route's."""
+    (tmp_path / "windy.csv").write_text("distance [m],elevation [m],wind [m/s]\n0,0,2\n320,0,2\n730,6.97,2\n"
+                                        "1140,17.63,2\n")
+    a = run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "windy.csv"\n'),
+                               {"simulation.duration": 30.0}))
+    b = run_spec(load_scenario(SCENARIOS / "hybrid_bicycle.toml", {"simulation.duration": 30.0,
+                                                                   "plant.air.wind_speed": 2.0}))
+    np.testing.assert_array_equal(a[1]["wind speed [m/s]"], 2.0)
+    np.testing.assert_array_equal(b[1]["wind speed [m/s]"], 0.0)
+    for k in b[1].columns:
+        if k != "wind speed [m/s]":
+            np.testing.assert_array_equal(a[1][k], b[1][k], err_msg=k)
+    assert not np.array_equal(a[1]["speed [m/s]"], builtin_run[1]["speed [m/s]"][: a[1]["speed [m/s]"].size])
+
+
+def test_route_wind_by_distance_in_the_drag(tmp_path):
+    """Oracle: eq. (3) by hand, F_w = ½ ρ C_dA (v + v_w + w_i)|v + v_w + w_i| with w_i the wind of the row
+    holding x_n: rows 0 / 40 / 80 m with wind 0 / 3 / -2 m/s (and -2 past L = 120 m)."""
+    from h2loop import params
+
+    ps = params.load("hybrid_bicycle")
+    (tmp_path / "w.csv").write_text("distance [m],elevation [m],wind [m/s]\n0,0,0\n40,0,3\n80,0,-2\n120,0,-2\n")
+    tr = run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "w.csv"\n'),
+                                {"simulation.duration": 25.0}))[1]
+    x, v, w = tr["distance [m]"], tr["speed [m/s]"], tr["wind speed [m/s]"]
+    seg = np.array([sum(xn >= r - 1e-9 * max(1.0, r) for r in (40.0, 80.0, 120.0)) for xn in x])
+    np.testing.assert_array_equal(w, np.array([0.0, 3.0, -2.0, -2.0])[seg])
+    rel = v + (ps["plant.air.wind_speed"] + w)
+    f_w = 0.5 * ps["plant.air.density"] * ps["plant.bike.drag_area"] * rel * np.abs(rel)
+    np.testing.assert_allclose(tr["wind force [N]"], f_w, rtol=1e-12, atol=1e-12)
+    assert {0, 1, 2, 3} <= set(seg.tolist())

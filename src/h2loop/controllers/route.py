@@ -4,7 +4,7 @@ A route is rows ``x_0 = 0 < x_1 < ... < x_K = L`` with a value per segment ``[x_
 the controller reads the bicycle's measured distance ``x_n`` and writes the value of segment ``k``, where ``k``
 counts the rows ``i ≥ 1`` with ``x_n ≥ x_i − 1e-9 max(1, |x_i|)`` (the time rule of
 :class:`~h2loop.core.signal.Steps`, applied to distance; hybrid.md §6.1). Past the last row the grade is 0
-and the speed reference keeps its last value. The outputs are held until the next sample, as any controller
+and the speed reference and wind keep their last values. The outputs are held until the next sample, as any controller
 output: grade and speed reference are sampled at the measured distance, not followed inside a step.
 """
 
@@ -41,13 +41,15 @@ class RouteSchedule(AbstractController):
         route file (row i on [x_i, x_{i+1}), the last row's value past L); written as ``speed reference``.
     sample_time : float
         [s] (the motor controller's sample time, so the route is sampled every tick).
+    wind : array (K + 1,), optional
+        Head wind of each row [m/s] (row i on [x_i, x_{i+1}), the last row's past L); written as ``wind speed``.
     """
 
     params: dict
     sample_time: float = eqx.field(static=True)
     outputs: tuple = eqx.field(static=True)
 
-    def __init__(self, distances, grade, speed_reference=None, sample_time: float = 0.01):
+    def __init__(self, distances, grade, speed_reference=None, sample_time: float = 0.01, wind=None):
         x = np.asarray(distances, dtype=float)
         g = np.asarray(grade, dtype=float)
         if x.ndim != 1 or x.size < 2 or x[0] != 0 or np.any(np.diff(x) <= 0) or not np.all(np.isfinite(x)):
@@ -63,6 +65,12 @@ class RouteSchedule(AbstractController):
                                      f"{g.size} or {x.size} finite values (per segment, or per row)")
             self.params["speed_reference"] = v if v.shape == x.shape else np.append(v, v[-1])
             outs.append(Variable("speed reference", "m/s", "v_ref(x_n)"))
+        if wind is not None:
+            w = np.asarray(wind, dtype=float)
+            if w.shape != x.shape or not np.all(np.isfinite(w)):
+                raise ParameterError("route wind [m/s]", w.tolist(), f"{x.size} finite values (one per row)")
+            self.params["wind_speed"] = w
+            outs.append(Variable("wind speed", "m/s", "head wind w(x_n)"))
         self.outputs = tuple(outs)
         self.sample_time = float(sample_time)
 

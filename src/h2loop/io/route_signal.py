@@ -15,11 +15,10 @@ Past the last row the grade is 0 (§6.1). ``[signals."speed reference"]`` may be
 (value i on [x_i, x_{i+1}), the last value past its last row), on the built-in route or a user's: the route's
 rows and the speed's rows below L are merged (:func:`with_speed`), so the grades are unchanged. A route file's
 optional ``speed reference [m/s]`` column becomes the speed reference by distance (row i on [x_i, x_{i+1}),
-the last row's value past L; giving both is refused). Wind along a route is not modelled (the bicycle's head
-wind is the constant ``plant.air.wind_speed``): a route file whose ``wind [m/s]`` column is not all zero is
-refused rather than ignored. ``controller.route_laps`` applies to a user route as to a built-in one (a route
-file through :meth:`Route.laps`, so a file equal to a built-in route rides bit for bit the same; distance
-steps by repeating the segments).
+the last row's value past L; giving both is refused), its ``wind [m/s]`` column the head wind w(x) (the same
+way), added to ``plant.air.wind_speed`` in the drag. ``controller.route_laps`` applies to a user route as to a
+built-in one (a route file through :meth:`Route.laps`, so a file equal to a built-in route rides bit for bit
+the same; distance steps by repeating the segments).
 """
 
 from __future__ import annotations
@@ -51,19 +50,20 @@ class DistanceSignal:
     values: np.ndarray | None = None
 
     def arrays(self, laps: int = 1):
-        """``(distances (K+1,), grade (K,), speed reference (K+1,) or None)`` for ``laps`` laps."""
+        """``(distances (K+1,), grade (K,), speed reference (K+1,) or None, wind (K+1,) or None)``, ``laps``
+        laps."""
         if self.route is not None:
             r = self.route.laps(laps)
-            return r.distance, r.grade, r.speed_reference
+            return r.distance, r.grade, r.speed_reference, r.wind
         x, g = self.distances, self.values
         if laps == 1:
-            return x, g, None
+            return x, g, None, None
         climb = float(np.sum(g * np.diff(x)))
         if abs(climb) > 1e-9 * max(1.0, float(np.sum(np.abs(g) * np.diff(x)))):
             raise ScenarioError(f"signals.{self.name}: controller.route_laps = {laps} needs a closed route (net "
                                 f"climb sum(G dx) = 0), this one climbs {climb:g} m")
         length = x[-1]
-        return (np.concatenate([x] + [x[1:] + k * length for k in range(1, laps)]), np.tile(g, laps), None)
+        return np.concatenate([x] + [x[1:] + k * length for k in range(1, laps)]), np.tile(g, laps), None, None
 
 
 def _numbers(name, field, v):
@@ -87,12 +87,7 @@ def _from_file(name: str, body: dict, base: Path | None) -> DistanceSignal:
         path = (base or Path.cwd()) / path
     if path.exists() and not path.is_file():
         raise ScenarioError(f"route file {str(path)!r} is not a regular file (a folder, device or pipe)")
-    route = read_route(path)
-    if route.wind is not None and np.any(route.wind != 0.0):
-        i = int(np.argmax(route.wind != 0.0))
-        raise ScenarioError(f"{path.name}: wind [m/s] = {route.wind[i]:g} at distance {route.distance[i]:g} m: "
-                            "wind along a route is not modelled (use plant.air.wind_speed, a constant head wind)")
-    return DistanceSignal(name, route=route)
+    return DistanceSignal(name, route=read_route(path))
 
 
 def _from_steps(name: str, body: dict) -> DistanceSignal:
@@ -123,17 +118,17 @@ def route_signal(name: str, body: dict, base: Path | None) -> DistanceSignal:
     return _from_file(name, body, base) if kind == "route" else _from_steps(name, body)
 
 
-def with_speed(x, grade, v_rows, speed: DistanceSignal):
-    """The route ``(x, grade)`` with the speed reference ``speed`` by distance: ``(x', grade', v' per row)``.
+def with_speed(x, grade, v_rows, w_rows, speed: DistanceSignal):
+    """The route ``(x, grade, -, wind)`` with the speed reference ``speed`` by distance: ``(x', grade', v', w')``.
 
-    ``x'`` = the route's rows and the speed's rows below L = ``x[-1]``; each new segment keeps the grade of the
-    route segment holding it and the speed of the speed segment holding it (the last value past its rows).
+    ``x'`` = the route's rows and the speed's rows below L = ``x[-1]``; each new row keeps the grade and wind of
+    the route segment holding it and the speed of the speed segment holding it (the last value past its rows).
     """
     if v_rows is not None:
         raise ScenarioError(f"signals.{speed.name}: the route file already gives a speed reference column; "
                             "give one of the two")
     xs, vs = speed.distances, speed.values
     rows = np.union1d(x, xs[xs < x[-1]])
-    seg = np.searchsorted(x, rows[:-1], side="right") - 1
+    seg = np.searchsorted(x, rows, side="right") - 1
     v_idx = np.minimum(np.searchsorted(xs, rows, side="right") - 1, vs.size - 1)
-    return rows, np.asarray(grade)[seg], vs[v_idx]
+    return rows, np.asarray(grade)[seg[:-1]], vs[v_idx], None if w_rows is None else np.asarray(w_rows)[seg]

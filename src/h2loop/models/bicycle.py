@@ -18,6 +18,9 @@ Drivetrain and rider (eqs. 6-8): the hub motor turns with the wheel, ``ω = v / 
 
 Outputs: ``wheel speed`` ω [rad/s] and ``angular acceleration`` dω/dt [rad/s²] (what the motor turns at),
 acceleration, propulsion force, the three resistances, rider and crank torque.
+
+``Bicycle(params, wind_input=True)`` adds a fourth input, the head ``wind speed`` w [m/s] along a route
+(hybrid.md §6.1): the drag then uses ``v + (v_w + w)`` in (3), ``v_w`` = ``plant.air.wind_speed``.
 """
 
 from __future__ import annotations
@@ -44,6 +47,12 @@ BICYCLE_PARAMETERS = (
 """What the bicycle reads, relative to ``plant.`` (the motor's rotor inertia by its own key)."""
 
 
+_INPUTS = variables(
+    ("grade", "-", "road grade G = tan α"), ("electromagnetic torque", "N m", "motor torque K_b i_a⁺"),
+    ("friction torque", "N m", "motor friction B_1 ω"))
+_WIND = variables(("wind speed", "m/s", "head wind w(x_n) along the route"))
+
+
 class Bicycle(AbstractPlant):
     """The bicycle with rider (module docstring); ``params`` nested as :data:`BICYCLE_PARAMETERS` bind them."""
 
@@ -53,16 +62,19 @@ class Bicycle(AbstractPlant):
     states: tuple = eqx.field(static=True, default=variables(
         ("distance", "m", "distance travelled x"), ("speed", "m/s", "ground speed v"),
         ("crank angle", "rad", "crank angle θ from horizontal")))
-    inputs: tuple = eqx.field(static=True, default=variables(
-        ("grade", "-", "road grade G = tan α"), ("electromagnetic torque", "N m", "motor torque K_b i_a⁺"),
-        ("friction torque", "N m", "motor friction B_1 ω")))
+    inputs: tuple = eqx.field(static=True, default=_INPUTS)
     outputs: tuple = eqx.field(static=True, default=variables(
         ("wheel speed", "rad/s", "ω = v / R_w"), ("angular acceleration", "rad/s^2", "dω/dt"),
         ("acceleration", "m/s^2"), ("propulsion force", "N", "F_p = M dv/dt + F_s + F_w + F_r"),
         ("slope force", "N"), ("wind force", "N"), ("rolling force", "N"), ("rider torque", "N m"),
         ("crank torque", "N m")))
 
-    def __init__(self, params):
+    wind_input: bool = eqx.field(static=True, default=False)
+
+    def __init__(self, params, wind_input: bool = False):
+        self.wind_input = bool(wind_input)
+        if self.wind_input:
+            self.inputs = _INPUTS + _WIND
         p = {g: {k: float(v) for k, v in params[g].items()} for g in ("bike", "rider", "air", "constants")}
         p["motor_inertia"] = float(params["motor_inertia"])
         for key in ("mass", "wheel_radius", "gear_ratio"):
@@ -71,9 +83,10 @@ class Bicycle(AbstractPlant):
         self.params = p
 
     def feedthrough(self):
-        drive = ("grade", "electromagnetic torque", "friction torque")
-        return {"angular acceleration": drive, "acceleration": drive, "propulsion force": drive,
-                "slope force": ("grade",), "rolling force": ("grade",)}
+        drive = ("grade", "electromagnetic torque", "friction torque") + (("wind speed",) if self.wind_input else ())
+        out = {"angular acceleration": drive, "acceleration": drive, "propulsion force": drive,
+               "slope force": ("grade",), "rolling force": ("grade",)}
+        return out | ({"wind force": ("wind speed",)} if self.wind_input else {})
 
     def terms(self, x, u, p, xp=jnp) -> dict:
         """Every quantity at ``(x, u)`` (arrays of samples allowed; ``xp`` = ``numpy`` for logged samples)."""
@@ -90,7 +103,7 @@ class Bicycle(AbstractPlant):
         mg = m * c["gravity"]
         f_s = mg * grade
         f_r = mg * bike["rolling_coefficient"] / xp.sqrt(1.0 + grade * grade)
-        v_rel = v + p["air"]["wind_speed"]
+        v_rel = v + (p["air"]["wind_speed"] + u[3] if self.wind_input else p["air"]["wind_speed"])
         f_w = 0.5 * p["air"]["density"] * bike["drag_area"] * v_rel * xp.abs(v_rel)
         drive = (t_r + t_e - t_f) * inv_rw
         inv_m_eff = 1.0 / (m + p["motor_inertia"] * inv_rw * inv_rw)

@@ -12,7 +12,8 @@ drive (``drive``, the e-bike's one-quadrant chopper with ratio d, η_md) → hub
     bike.wheel speed → motor.angular speed   bike.angular acceleration → motor.angular acceleration
     motor.electromagnetic torque → bike.electromagnetic torque   motor.friction torque → bike.friction torque
 
-Free inputs: ``converter ratio`` (PAS/PI), ``stack current command`` (energy manager) and ``grade`` (the road).
+Free inputs: ``converter ratio`` (PAS/PI), ``stack current command`` (energy manager), ``grade`` and
+``wind speed`` (the road: the route, hybrid.md §6.1; the wind is a signal, 0 unless the route gives it).
 The drive is :class:`~h2loop.models.dc_dc.DcDcConverter` with its "stack" side on the bus: its ``stack current``
 is the bus current ``I_md = d i_a⁺/η_md`` of the motor drive (public name ``drive current``).
 """
@@ -57,6 +58,7 @@ NAMES = {
     "battery.loss energy": "battery loss energy", "battery.throughput": "battery throughput",
     "bus.drive energy": "motor energy",
     "drive.ratio": "converter ratio", "fcc.current command": "stack current command", "bike.grade": "grade",
+    "bike.wind speed": "wind speed",
     "bus.voltage": "bus voltage", "bus.battery current": "battery current", "bus.battery power": "battery power",
     "bus.drive power": "motor power", "drive.stack current": "drive current", "battery.OCV": "battery OCV",
     "battery.electromotive force": "battery electromotive force",
@@ -81,7 +83,9 @@ evaluated on the logged samples afterwards (:func:`h2loop.sim.output_columns`)."
 
 def hybrid_bicycle(values, logged=LOGGED, initial_soc: float = 0.7) -> Composite:
     """The connected hybrid bicycle from a parameter set (or mapping) with the keys of ``hybrid_bicycle``."""
-    parts = {name: make(cls, values, prefix) for name, (cls, prefix) in COMPONENTS.items() if name != "battery"}
+    parts = {name: make(cls, values, prefix) for name, (cls, prefix) in COMPONENTS.items()
+             if name not in ("battery", "bike")}
+    parts["bike"] = make(Bicycle, values, "plant", wind_input=True)
     parts["battery"] = make(Battery, values, "plant.battery", initial_soc=initial_soc)
     parts = {name: parts[name] for name in COMPONENTS}
     return connect(parts, CONNECTIONS, names=NAMES, logged=logged)

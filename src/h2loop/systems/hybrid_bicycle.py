@@ -82,16 +82,16 @@ def build(params, distance_signals=None) -> System:
     user = (distance_signals or {}).get("grade")
     if user is None:
         route = reference_route(params["controller.route"], laps)
-        x, grade, v_ref = route.distance, route.grade, None
+        x, grade, v_ref, wind = route.distance, route.grade, None, None
     else:
-        x, grade, v_ref = user.arrays(laps)
+        x, grade, v_ref, wind = user.arrays(laps)
     speed = (distance_signals or {}).get("speed reference")
     if speed is not None:
         from ..io.route_signal import with_speed
 
-        x, grade, v_ref = with_speed(x, grade, v_ref, speed)
+        x, grade, v_ref, wind = with_speed(x, grade, v_ref, wind, speed)
     ts = float(params["controller.sample_time"])
-    rs = RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts)
+    rs = RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts, wind=wind)
     ems_params = bind(EMS_PARAMETERS, params, "controller")
     ems_params["stack"] = dict(plant.components["stack"].params)
     ems = EnergyManager(ems_params, strategy(params["controller.ems.kind"], params), pem_stack.cell_voltage_rhs,
@@ -113,7 +113,8 @@ def build(params, distance_signals=None) -> System:
         return {k: np.asarray([rows[i][k] if i in rows else np.nan for i in range(ok.size)], dtype=float)
                 for k in keys}
 
-    signals = {"speed reference": Constant(float("nan"))}  # NaN: the controller.speed_reference key holds
+    signals = {"speed reference": Constant(float("nan")),  # NaN: the controller.speed_reference key holds
+               "wind speed": Constant(0.0)}  # head wind along the route beyond plant.air.wind_speed
     return System(plant, (rs, ems, pas), signals, overview=OVERVIEW, summarize=summary,
                   postprocess=lambda traj: with_outputs(traj, plant),
                   postprocess_batch=lambda traj, pp: _outputs_batch(traj, plant, pp),
