@@ -114,6 +114,9 @@ def test_route_signals_need_a_system_with_a_route(tmp_path):
     p.write_text(BUILTIN + '\n[signals."speed reference"]\nkind = "route"\nfile = "r.csv"\n')
     with pytest.raises(ScenarioError, match="is for signals grade"):
         load_scenario(p)
+    p.write_text(BUILTIN + '\n[signals.grade]\nkind = "steps"\ntimes = [0.0, 40.0]\nvalues = [0.0, 0.02]\n')
+    with pytest.raises(ScenarioError, match="written by its controllers.*kind = \"route\""):
+        run_spec(load_scenario(p))  # would be overwritten by the route: refused, not ignored
 
 
 def test_distance_steps_laps_need_a_closed_route(tmp_path):
@@ -122,7 +125,7 @@ def test_distance_steps_laps_need_a_closed_route(tmp_path):
 
     closed = route_signal("grade", {"kind": "distance_steps", "distances": [0.0, 100.0, 200.0],
                                     "values": [0.01, -0.01]}, None)
-    x, g, _ = closed.arrays(3)
+    x, g, _, _ = closed.arrays(3)
     np.testing.assert_array_equal(x, [0.0, 100.0, 200.0, 300.0, 400.0, 500.0, 600.0])
     np.testing.assert_array_equal(g, [0.01, -0.01] * 3)
     open_ = route_signal("grade", {"kind": "distance_steps", "distances": [0.0, 100.0], "values": [0.01]}, None)

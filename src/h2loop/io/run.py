@@ -31,7 +31,7 @@ def prepare(spec: ScenarioSpec, params=None):
     signals = dict(system.signals) | dict(spec.signals)
     initial = dict(system.initial_state) | dict(spec.scenario.initial_state)
     scenario = dataclasses.replace(spec.scenario, signals=signals, initial_state=initial)
-    _check_signals(system, scenario)
+    _check_signals(system, scenario, spec.signals)
     return system, scenario
 
 
@@ -58,8 +58,21 @@ def run_spec(spec: ScenarioSpec):
     return system, traj, summary
 
 
-def _check_signals(system, scenario: Scenario):
-    from ..core.errors import UnknownNameError
+_BY_DISTANCE = {"grade": 'give it by distance, kind = "route" or "distance_steps"',
+                "wind speed": "give it in the route file's wind [m/s] column"}
+
+
+def _check_signals(system, scenario: Scenario, given=()):
+    """Every signal a known name; none of the scenario's own (``given``) an input a controller writes (the
+    route's grade and wind on the hybrid bicycle), which would be overwritten."""
+    from ..core.errors import ScenarioError, UnknownNameError
+
+    written = {v.name for c in system.controllers for v in c.outputs} & {v.name for v in system.plant.inputs}
+    for name in given:
+        if name in written:
+            hint = f" ({_BY_DISTANCE[name]})" if name in _BY_DISTANCE else ""
+            raise ScenarioError(f"signals.{name}: input {name!r} of this system is written by its controllers, not "
+                                f"by a signal of time{hint}")
 
     inputs = {v.name for v in system.plant.inputs}
     known = set(system.signals) | inputs

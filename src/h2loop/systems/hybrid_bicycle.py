@@ -91,6 +91,7 @@ def build(params, distance_signals=None) -> System:
 
         x, grade, v_ref, wind = with_speed(x, grade, v_ref, wind, speed)
     ts = float(params["controller.sample_time"])
+    wind = np.zeros(np.shape(x)) if wind is None else wind  # the plant's wind speed input: 0 unless the route's
     rs = RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts, wind=wind)
     ems_params = bind(EMS_PARAMETERS, params, "controller")
     ems_params["stack"] = dict(plant.components["stack"].params)
@@ -113,8 +114,7 @@ def build(params, distance_signals=None) -> System:
         return {k: np.asarray([rows[i][k] if i in rows else np.nan for i in range(ok.size)], dtype=float)
                 for k in keys}
 
-    signals = {"speed reference": Constant(float("nan")),  # NaN: the controller.speed_reference key holds
-               "wind speed": Constant(0.0)}  # head wind along the route beyond plant.air.wind_speed
+    signals = {"speed reference": Constant(float("nan"))}  # NaN: the controller.speed_reference key holds
     return System(plant, (rs, ems, pas), signals, overview=OVERVIEW, summarize=summary,
                   postprocess=lambda traj: with_outputs(traj, plant),
                   postprocess_batch=lambda traj, pp: _outputs_batch(traj, plant, pp),
