@@ -54,8 +54,8 @@ CASES = [
     ("list for the dict", lambda s: {"controller_params": [1.0, 2.0]}, H2loopError,
      "controller_params (PID) = [1.0, 2.0] is not a dict: valid is a dict with the keys of the default: kd"),
     ("unknown plant key", lambda s: {"plant_params": dict(s[0].plant.params, E=1.0)}, UnknownNameError,
-     "unknown key in plant_params (LinearPlant) 'E'; known: A, B, C, D"),
-    ("plant params not a dict", lambda s: {"plant_params": 3.0}, H2loopError, "plant_params (LinearPlant)"),
+     "unknown key in plant_params (FirstOrderLag) 'E'; known: gain, time_constant"),
+    ("plant params not a dict", lambda s: {"plant_params": 3.0}, H2loopError, "plant_params (FirstOrderLag)"),
     ("too many controller entries", lambda s: {"controller_params": (_ctrl(s), _ctrl(s))}, H2loopError,
      "controller_params has 2 entries for 1 controllers"),
 ]

@@ -1,4 +1,4 @@
-"""The ``h2loop`` command: run, params, reproduce, study, sweep, demo, route.
+"""The ``h2loop`` command: run, params, reproduce, study, sweep, fit, demo, route.
 
 User mistakes (bad files, keys, values) print one line ``h2loop: error: ...`` and exit with status 2, with no
 traceback and nothing written to ``--out``.
@@ -34,21 +34,22 @@ def _parser() -> argparse.ArgumentParser:
     pl = psub.add_parser("list", help="list parameter sets", description="List the parameter sets.")
     pl.set_defaults(func=_cmd_params_list)
     ps = psub.add_parser("show", help="show one parameter set", description="Show every parameter of a set.")
-    ps.add_argument("name", help="parameter set, e.g. hung2020")
+    ps.add_argument("name", help="parameter set, e.g. hung2020, or a parameter-set file, e.g. my_set.toml")
     ps.set_defaults(func=_cmd_params_show)
     pr.set_defaults(func=lambda a: _usage(pr))
 
     rp = sub.add_parser("reproduce", help="reproduce a seed study", description="Reproduce a study's tables "
                         "and figures next to the published numbers (comparison.csv, report.md, figures).")
-    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, hybrid_bicycle or all")
+    rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, ethanol_bicycle, hybrid_bicycle or all")
     rp.add_argument("--out", required=True, help="output folder")
     rp.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     rp.set_defaults(func=_cmd_reproduce)
 
-    st = sub.add_parser("study", help="run one study (same as reproduce)", description="Run one study into "
-                        "--out: its report.md, comparison.csv, summary.json and figures; hybrid_bicycle runs "
-                        "its design sweeps through h2loop sweep (the sweep files land in OUT/hybrid_bicycle/sweeps).")
-    st.add_argument("study", help="hybrid_bicycle, hung2020, maghfiroh2020 or garcia2012")
+    st = sub.add_parser("study", help="run one of h2loop's studies (e.g. ethanol_bicycle)",
+                        description="Run a study into --out/<study>: summary, comparison.csv, report.md, figures "
+                        "(the same studies as reproduce; ethanol_bicycle is the whole ethanol-to-wheel chain; "
+                        "hybrid_bicycle runs its design sweeps through h2loop sweep, into OUT/hybrid_bicycle/sweeps).")
+    st.add_argument("study", help="ethanol_bicycle, hybrid_bicycle, hung2020, maghfiroh2020 or garcia2012")
     st.add_argument("--out", required=True, help="output folder")
     st.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
     st.set_defaults(func=_cmd_reproduce)
@@ -69,6 +70,15 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--replace", action="store_true", help="discard the results of another sweep in --out "
                     "(without it, a folder holding another sweep is refused)")
     sw.set_defaults(func=_cmd_sweep)
+
+    f = sub.add_parser("fit", help="fit parameters to measured data", description="Fit the free parameters "
+                       "of a fit file to its measured data by Levenberg-Marquardt with exact gradients through "
+                       "the closed loop; write fit.json, fit.png and parameters.toml (the fitted set) to --out.")
+    f.add_argument("fit", help="fit file (TOML)")
+    f.add_argument("--out", required=True, help="output folder")
+    f.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a key of the fit file, e.g. options.starts=16 (repeatable)")
+    f.set_defaults(func=_cmd_fit)
 
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
                        description="Reproduce all studies into one report and print where it is.")
@@ -164,6 +174,32 @@ def _cmd_run(args):
     return 0
 
 
+def _cmd_fit(args):
+    import time
+    from pathlib import Path
+
+    from ..fitting import fit, load_fit
+    from ..fitting.output import check_fit_out
+    from ..io import parse_overrides
+    from .console import console
+
+    spec = load_fit(args.fit, parse_overrides(args.overrides))
+    check_fit_out(args.out)
+    _enable_cache()
+    t0 = time.perf_counter()
+    with console.status(f"fitting {Path(args.fit).name} ..."):
+        res = fit(spec, args.out)
+    console.print(f"[bold]{Path(args.fit).name}[/]: {res.status} after {res.iterations} iterations, cost "
+                  f"{res.cost:.6g} ({time.perf_counter() - t0:.1f} s)")
+    for key, v, (lo, hi) in zip(res.keys, res.values, res.ci95, strict=True):
+        console.print(f"  {key} = {v:.6g}   95 % CI [{lo:.6g}, {hi:.6g}]", markup=False)
+    for w in res.warnings:
+        print(f"h2loop: warning: {w}", file=sys.stderr)
+    for name in ("fit.json", "fit.png", "parameters.toml"):
+        console.print(f"  {name:20s} {Path(args.out) / name}")
+    return 0
+
+
 def _cmd_params_list(args):
     from .. import params
     from .console import console
@@ -178,7 +214,7 @@ def _cmd_params_show(args):
     from .. import params
     from .console import console
 
-    ps = params.load(args.name)
+    ps = params.resolve(args.name)
     console.print(f"[bold]{ps.name}[/] (system {ps.system}): {ps.description}\nsource: {ps.source}\n")
     width = max(len(k) for k in ps.keys())
     for key, p in ps.parameters.items():

@@ -63,9 +63,11 @@ _BY_DISTANCE = {"grade": 'give it by distance, kind = "route" or "distance_steps
 
 
 def _check_signals(system, scenario: Scenario, given=()):
-    """Every signal a known name; none of the scenario's own (``given``) an input a controller writes (the
-    route's grade and wind on the hybrid bicycle), which would be overwritten."""
+    """Every signal is one of the system's or a plant input, and in the unit of what it feeds; none of the
+    scenario's own (``given``) is an input a controller writes (the route's grade and wind on the hybrid
+    bicycle), which would be overwritten."""
     from ..core.errors import ScenarioError, UnknownNameError
+    from ..core.signal_units import signal_units
 
     written = {v.name for c in system.controllers for v in c.outputs} & {v.name for v in system.plant.inputs}
     for name in given:
@@ -80,6 +82,7 @@ def _check_signals(system, scenario: Scenario, given=()):
         if name not in known:
             raise UnknownNameError(f"signal of system {type(system.plant).__name__} (signals.{name})", name,
                                    known)
+    signal_units(system.plant, system.controllers, scenario.signals, scenario.units)
 
 
 def write_run(out_dir, system, traj, summary) -> dict:
