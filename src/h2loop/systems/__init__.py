@@ -12,7 +12,7 @@ import importlib
 import sys
 from pathlib import Path
 
-from ..core.errors import H2loopError, ParameterError, UnknownNameError
+from ..core.errors import H2loopError, ParameterError, ScenarioError, UnknownNameError
 from .base import System as System
 
 SYSTEMS = {
@@ -70,6 +70,17 @@ def _inside(file, folder: Path) -> bool:
     return file is not None and Path(file).resolve().is_relative_to(folder.resolve())
 
 
-def build(params) -> System:
-    """Build the system the parameter set names, from that set's values."""
-    return builder(params)(params)
+def build(params, distance_signals=None) -> System:
+    """Build the system the parameter set names, from that set's values.
+
+    ``distance_signals``: a scenario's signals by distance (name → :class:`h2loop.io.route_signal.DistanceSignal`),
+    for a system whose module declares them in ``DISTANCE_SIGNALS`` (the hybrid bicycle: a user's route).
+    """
+    fn = builder(params)
+    if not distance_signals:
+        return fn(params)
+    for name in distance_signals:
+        if name not in getattr(sys.modules.get(fn.__module__), "DISTANCE_SIGNALS", ()):
+            raise ScenarioError(f"signals.{name}: a signal by distance (a route) needs a system that rides one "
+                                f"(hybrid_bicycle); parameter set {params.name!r} builds system {params.system!r}")
+    return fn(params, distance_signals)
