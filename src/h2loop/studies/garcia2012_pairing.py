@@ -45,6 +45,9 @@ class PairingPI(AbstractController):
         self.sample_time = float(sample_time)
         self.outputs = tuple(INPUTS)
 
+    def tracks(self) -> dict:
+        return dict(zip(self.references, MEASUREMENTS, strict=True))
+
     def init(self, p):
         z = jnp.zeros(2)
         return (z, z, z, jnp.zeros(2, dtype=bool))
