@@ -27,7 +27,7 @@ from h2loop.systems.conveyor import plant_from
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
 calibrated = plant_from(params.load("maghfiroh2020"))
-p = {k: float(v) for k, v in calibrated.params.items()}
+p = {k: float(v) for k, v in calibrated.constants(calibrated.params).items()}
 plant = ConveyorPlant(p["R"], p["k"], p["b"], p["J"])
 binding = Binding.of([(0, (), "motor", (Param("b", "N m s/rad"), Param("J", "kg m^2")))])
 system = System(plant, signals={"voltage": Constant(12.0), "load mass": Constant(0.0)}, binding=binding)
