@@ -42,6 +42,8 @@ def test_shell_snippet_runs(path, line, monkeypatch, tmp_path):
                           and "plot" not in ln)
         setup = [a.replace("out/", f"{tmp_path}/") for a in shlex.split(sweep_line)[1:]]
         assert main(setup + ["--no-progress"]) == 0
+    if args[:1] == ["sweep"] and "ethanol_bicycle_buffer" in line:  # 513 one-hour rides: 20 s each here
+        args += ["--set", "set.simulation.duration=20"]
     assert main(args) == 0, line
 
 
