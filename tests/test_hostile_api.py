@@ -1,6 +1,6 @@
 """The Python API checks what it is given: parameter pytrees passed to ``simulate``/``batch`` must have the
-keys of the defaults and hold numbers, and every scenario signal must be used or logged; each mistake is an
-h2loop error naming the key and what is valid.
+keys of the defaults and hold numbers, and every scenario signal must drive a plant input or be read by a
+controller; each mistake is an h2loop error naming the key and what is valid.
 
 Oracle: the defaults' pytrees (``plant.params``, ``controller.params``) define the valid keys; a correct
 override still changes the result (kp = 3 differs from the default kp = 1.5), so the checks reject only
@@ -85,17 +85,42 @@ def test_a_correct_override_still_changes_the_result(loop):
     np.testing.assert_array_equal(both["control input [-]"][1], faster["control input [-]"])
 
 
-def test_a_signal_that_would_be_ignored_is_refused_and_a_new_one_is_logged(loop):
+def _signals(scenario, drop=(), **add):
+    return {k: v for k, v in scenario.signals.items() if k not in drop} | {k: Constant(v) for k, v in add.items()}
+
+
+SIGNAL_CASES = [  # (name, signals from the scenario, error type, message)
+    ("shadowed by a state", lambda sc: _signals(sc, output=1.0), H2loopError,
+     "signal 'output' of the scenario would be ignored"),
+    ("misspelt, the PI's reference missing", lambda sc: _signals(sc, drop=("reference",), refrence=1.0),
+     UnknownNameError, "did you mean 'refrence'"),
+    ("unknown extra name", lambda sc: _signals(sc, wind=2.0), UnknownNameError,
+     "unknown signal of the scenario (no plant input has that name and no controller reads it) 'wind'; "
+     "valid: disturbance, reference"),
+    ("misspelt extra beside the right one", lambda sc: _signals(sc, refernce=1.0), UnknownNameError,
+     "'refernce'; did you mean 'reference'? Valid: disturbance, reference"),
+    ("a controller's output given as a signal", lambda sc: _signals(sc, **{"control input": 1.0}), H2loopError,
+     "signal 'control input' of the scenario would be ignored: controller PID writes that name"),
+]
+
+
+@pytest.mark.parametrize("name,signals,exc,hint", SIGNAL_CASES, ids=[c[0] for c in SIGNAL_CASES])
+@pytest.mark.parametrize("fn", ["simulate", "batch"])
+def test_a_signal_that_would_do_nothing_is_refused(loop, name, signals, exc, hint, fn):
+    """Oracle: the valid signals are the plant inputs no controller writes (``disturbance``) and what the PI
+    reads (``reference``); the CLI refuses the same names (:func:`h2loop.io.run.prepare`)."""
     system, scenario = loop
-    shadowed = dict(scenario.signals, output=Constant(1.0))  # the state 'output [-]' hides it
-    with pytest.raises(H2loopError, match="signal 'output' of the scenario would be ignored"):
-        h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=shadowed))
-    typo = {k: v for k, v in scenario.signals.items() if k != "reference"} | {"refrence": Constant(1.0)}
-    with pytest.raises(UnknownNameError, match="did you mean 'refrence'"):  # the PI reads 'reference'
-        h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=typo))
-    extra = dict(scenario.signals, wind=Constant(2.0))
-    tr = h2loop.simulate(system.plant, system.controllers, dataclasses.replace(scenario, signals=extra))
-    assert np.all(tr["wind [-]"] == 2.0)
+    bad = dataclasses.replace(scenario, signals=signals(scenario))
+    kw = {"controller_params": stack([_ctrl(loop), _ctrl(loop)])} if fn == "batch" else {}
+    with pytest.raises(exc) as e:
+        getattr(h2loop, fn)(system.plant, system.controllers, bad, **kw)
+    assert hint in str(e.value)
+
+
+def test_a_signal_a_controller_reads_is_logged(loop):
+    system, scenario = loop
+    tr = h2loop.simulate(system.plant, system.controllers, scenario)
+    np.testing.assert_array_equal(tr["reference [-]"], scenario.signals["reference"](tr.t))
 
 
 def test_a_run_too_long_to_hold_is_refused_before_anything_is_allocated(loop):

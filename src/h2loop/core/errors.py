@@ -35,14 +35,17 @@ class ParameterError(H2loopError):
 class UnknownNameError(H2loopError, KeyError):
     """A name (parameter key, signal, model, parameter set) that does not exist, with close matches."""
 
-    def __init__(self, kind: str, name: str, known: Iterable[str]):
+    def __init__(self, kind: str, name: str, known: Iterable[str], *, listing: bool = False):
+        """``listing``: name every known entry after the close matches, however many there are."""
         self.kind, self.name = kind, name
         known = sorted(known)
         close = difflib.get_close_matches(name, known, n=3, cutoff=0.6)
         msg = f"unknown {kind} {name!r}"
         if close:
             msg += "; did you mean " + " or ".join(repr(c) for c in close) + "?"
-        elif known and len(known) <= 12:
+        if listing and known:
+            msg += (" Valid: " if close else "; valid: ") + ", ".join(known)
+        elif known and not close and len(known) <= 12:
             msg += "; known: " + ", ".join(known)
         super().__init__(msg)
 

@@ -2,13 +2,16 @@
 
 Parameter pytrees must have the structure of the defaults (``plant.params``, each controller's ``params``):
 the first key that is unknown or missing is named with the valid ones, and a leaf that is not a number is
-named with its value. Every signal of the scenario must be used (a plant input) or logged (a new name, then a
-column of the trajectory); a signal that would silently do nothing is refused.
+named with its value. Every signal of the scenario must drive a plant input or be read by a controller (it is then
+logged as a column too); a signal that would silently do nothing is refused, naming the valid signals. What the
+controllers read is found by tracing their ``step`` once on abstract values (``jax.eval_shape``) with a bus that
+records every name looked up.
 """
 
 from __future__ import annotations
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 
 from ..core.errors import H2loopError, UnknownNameError
@@ -81,12 +84,71 @@ def _leaf(given, key, g_leaves, g_names):
     return next(leaf for n, (_, leaf) in zip(g_names, g_leaves, strict=True) if n.startswith(key))
 
 
-def check_signals(plan, scenario):
-    """Every scenario signal drives a plant input or is logged as a column; else an error naming it."""
+def check_signals(plan, scenario, plant, controllers):
+    """Every scenario signal drives a plant input or is read by a controller; else an error naming it.
+
+    A signal that a state or output of the plant shadows (its label), or that a controller writes while no
+    controller reads it, is refused as ignored; any other signal nothing reads (a typo, a leftover) is refused
+    with the valid names.
+    """
     used = set(plan.input_names) | set(plan.extra_keys)
+    writers = {v.name: type(c).__name__ for c in reversed(controllers) for v in c.outputs}
     for name in scenario.signals:
-        if name not in used:
+        if name not in used and name not in writers:
             raise H2loopError(
-                f"signal {name!r} of the scenario would be ignored: a controller writes that name, or a state "
-                "or output of the plant has its label; valid signals are the plant inputs ("
-                + ", ".join(plan.input_names) + ") or new names (they are logged)")
+                f"signal {name!r} of the scenario would be ignored: a state or output of the plant has its "
+                "label; valid signals are the plant inputs (" + ", ".join(plan.input_names) + ") and the "
+                "signals the controllers read")
+    driven = set(plan.input_names) - set(writers)
+    if all(name in driven for name in scenario.signals):
+        return
+    read = signals_read(plant, controllers, scenario)
+    for name in scenario.signals:
+        if name in driven or name in read:
+            continue
+        if name in writers:
+            raise H2loopError(f"signal {name!r} of the scenario would be ignored: controller {writers[name]} "
+                              "writes that name and none reads it (remove the signal, or the controller)")
+        raise UnknownNameError("signal of the scenario (no plant input has that name and no controller reads it)",
+                               name, driven | read, listing=True)
+
+
+class _RecordingBus(dict):
+    """The bus ``r`` of a controller step that records every name looked up (``r[k]``, ``k in r``, ``r.get``)."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.looked_up: set = set()
+
+    def __getitem__(self, key):
+        self.looked_up.add(key)
+        return super().__getitem__(key)
+
+    def __contains__(self, key):
+        self.looked_up.add(key)
+        return super().__contains__(key)
+
+    def get(self, key, default=None):
+        self.looked_up.add(key)
+        return super().get(key, default)
+
+
+def signals_read(plant, controllers, scenario) -> set:
+    """The names the ``controllers`` look up on their bus in one step (the scenario's signals and controller
+    outputs they read, and optional signals they would), traced abstractly: nothing is computed.
+
+    The step is traced with the defaults' parameters and the plant's measurements as scalars, as in the loop
+    (:mod:`h2loop.sim.engine`); a controller that reads a name nobody provides fails here, naming it.
+    """
+    y = {v.name: jnp.zeros(()) for v in (*plant.states, *plant.outputs)}
+    bus = _RecordingBus({name: jnp.zeros(()) for name in scenario.signals})
+
+    def probe():
+        t = jnp.zeros(())
+        for c in controllers:
+            u, _ = c.step(t, y, bus, c.init(c.params), c.params)
+            bus.update({v.name: jnp.asarray(u[v.name], dtype=float) for v in c.outputs})
+        return ()
+
+    jax.eval_shape(probe)
+    return bus.looked_up

@@ -67,7 +67,7 @@ def _prepare(plant, controller, scenario, plant_params, controller_params):
         raise ParameterError("simulation.solver", solver.name, f'"cosim" ({type(plant).__name__} brings its own '
                              "tick scheme)")
     plan = make_plan(plant, ctrls, scenario)
-    check_signals(plan, scenario)
+    check_signals(plan, scenario, plant, ctrls)
     if plant_params is not None:
         check_params(plant_params, plant.params, f"plant_params ({type(plant).__name__})")
     pp = _as_arrays(plant.params if plant_params is None else plant_params)
