@@ -137,20 +137,7 @@ def linearize(plant: AbstractPlant, x0, u0=None, params=None, *, t: float = 0.0,
         raise ParameterError("u0", None, f"{m} input values (or pass an OperatingPoint as x0)")
     x0 = _checked(x0, n, "x0")
     u0 = _checked(u0, m, "u0")
-    if outputs is None:
-        sel = [("output", i, v) for i, v in enumerate(plant.outputs)] or \
-              [("state", i, v) for i, v in enumerate(plant.states)]
-    else:
-        sel = [_lookup(plant, name) for name in outputs]
-    out_i = jnp.asarray([i for k, i, _ in sel if k == "output"], dtype=int)
-    st_i = jnp.asarray([i for k, i, _ in sel if k == "state"], dtype=int)
-    # y = [g[out_i], x[st_i]][order] lists the selection in the order asked for
-    n_out, seen = len(out_i), {"output": 0, "state": 0}
-    order = []
-    for k, _, _ in sel:
-        order.append(seen[k] + (n_out if k == "state" else 0))
-        seen[k] += 1
-    order = jnp.asarray(order, dtype=int)
+    sel, out_i, st_i, order = _selection(plant, outputs)
 
     def y(x, u):
         return jnp.concatenate([plant.g(t, x, u, p)[out_i], x[st_i]])[order]
@@ -170,6 +157,26 @@ def linearize(plant: AbstractPlant, x0, u0=None, params=None, *, t: float = 0.0,
     return LinearSystem(A=A, B=B.reshape(n, m), C=C.reshape(-1, n), D=D.reshape(-1, m),
                         states=tuple(plant.states), inputs=tuple(plant.inputs),
                         outputs=tuple(v for _, _, v in sel), x0=x0, u0=u0, y0=y0)
+
+
+def _selection(plant, outputs):
+    """The outputs asked for, ``(kind, index, Variable)`` each, with the gather that lists them in that order:
+    ``y = [g[out_i], x[st_i]][order]``."""
+    if outputs is None:
+        sel = [("output", i, v) for i, v in enumerate(plant.outputs)] or \
+              [("state", i, v) for i, v in enumerate(plant.states)]
+    else:
+        sel = [_lookup(plant, name) for name in outputs]
+    out_i = jnp.asarray([i for k, i, _ in sel if k == "output"], dtype=int)
+    st_i = jnp.asarray([i for k, i, _ in sel if k == "state"], dtype=int)
+    # y = [g[out_i], x[st_i]][order] lists the selection in the order asked for
+    n_out, seen = len(out_i), {"output": 0, "state": 0}
+    order = []
+    for k, _, _ in sel:
+        order.append(seen[k] + (n_out if k == "state" else 0))
+        seen[k] += 1
+    order = jnp.asarray(order, dtype=int)
+    return sel, out_i, st_i, order
 
 
 def _checked(v, n, name):

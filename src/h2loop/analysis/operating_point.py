@@ -138,14 +138,44 @@ def find_operating_point(plant: AbstractPlant, u0, x_guess=None, params=None, *,
         raise ParameterError("atol", atol, "a tolerance > 0")
     if int(max_iter) < 1:
         raise ParameterError("max_iter", max_iter, "an integer >= 1")
+    free = _free_inputs(plant, free_inputs)
+    fixes = _fixes(plant, fix_outputs)
+    res_jac = jax.jit(_residual_and_jacobian(plant, t, p, u0, free, fixes))
+    fixed_vs = [(plant.outputs if k == "output" else plant.states)[i] for k, i, _ in fixes]
+    labels = [v.name for v in plant.states] + [f"fixed {v.name}" for v in fixed_vs]
+    z = np.concatenate([x0, u0[free]])
+    F, J = (np.asarray(a) for a in res_jac(z))
+    if not np.all(np.isfinite(F)):
+        bad = [labels[i] for i in np.flatnonzero(~np.isfinite(F))][:5]
+        raise ParameterError("x_guess", x0.tolist(), "a state where f is finite",
+                             hint=f"f is not finite at the guess for {bad}")
+    z, F, J, it = _newton(res_jac, z, F, J, atol, max_iter)
+    resid = float(np.max(np.abs(F)))
+    converged = bool(resid <= atol)
+    if not converged and raise_on_failure:
+        raise _not_converged(F, J, it, labels, atol, max_iter)
+    x = z[:n]
+    u = u0.copy()
+    u[free] = z[n:]
+    y = np.asarray(jax.jit(lambda x, u: plant.g(t, x, u, p))(jnp.asarray(x), jnp.asarray(u)))
+    return OperatingPoint(x=x, u=u, y=y, states=tuple(plant.states), inputs=tuple(plant.inputs),
+                          outputs=tuple(plant.outputs), residual=resid, iterations=it, converged=converged)
 
+
+def _free_inputs(plant, names) -> list[int]:
+    """Indices of the inputs ``names`` (by name or label) solved for."""
     free = []
-    for name in free_inputs or ():
+    for name in names or ():
         i = _index(plant.inputs, name, "input")
         if i is None:
             raise UnknownNameError("input", name, [v.name for v in plant.inputs])
         free.append(i)
-    fixes = []  # (kind, index, value)
+    return free
+
+
+def _fixes(plant, fix_outputs) -> list[tuple[str, int, float]]:
+    """``(kind, index, value)`` of each fixed output or state (an output first where both have the name)."""
+    fixes = []
     for name, value in (fix_outputs or {}).items():
         i = _index(plant.outputs, name, "output")
         kind = "output"
@@ -155,6 +185,12 @@ def find_operating_point(plant: AbstractPlant, u0, x_guess=None, params=None, *,
             raise UnknownNameError("output or state", name,
                                    [v.name for v in plant.outputs] + [v.name for v in plant.states])
         fixes.append((kind, i, float(_vector(value, 1, f"fix_outputs[{name!r}]")[0])))
+    return fixes
+
+
+def _residual_and_jacobian(plant, t, p, u0, free, fixes):
+    """``z -> (F(z), dF/dz)`` for the unknowns ``z = [x, u[free]]``: ``f`` and the fixed outputs' errors."""
+    n = len(plant.states)
     free_idx = jnp.asarray(free, dtype=int)
     out_idx = [i for k, i, _ in fixes if k == "output"]
     st_idx = [i for k, i, _ in fixes if k == "state"]
@@ -171,15 +207,11 @@ def find_operating_point(plant: AbstractPlant, u0, x_guess=None, params=None, *,
             parts.append(x[jnp.asarray(st_idx)] - st_val)
         return jnp.concatenate(parts)
 
-    res_jac = jax.jit(lambda z: (residual(z), jax.jacfwd(residual)(z)))
-    fixed_vs = [(plant.outputs if k == "output" else plant.states)[i] for k, i, _ in fixes]
-    labels = [v.name for v in plant.states] + [f"fixed {v.name}" for v in fixed_vs]
-    z = np.concatenate([x0, u0[free]])
-    F, J = (np.asarray(a) for a in res_jac(z))
-    if not np.all(np.isfinite(F)):
-        bad = [labels[i] for i in np.flatnonzero(~np.isfinite(F))][:5]
-        raise ParameterError("x_guess", x0.tolist(), "a state where f is finite",
-                             hint=f"f is not finite at the guess for {bad}")
+    return lambda z: (residual(z), jax.jacfwd(residual)(z))
+
+
+def _newton(res_jac, z, F, J, atol, max_iter):
+    """Damped Newton (least-squares steps, halved until ``|F|`` decreases); return ``(z, F, J, iterations)``."""
     it = 0
     while np.max(np.abs(F)) > atol and it < max_iter and np.all(np.isfinite(J)):
         it += 1
@@ -194,20 +226,16 @@ def find_operating_point(plant: AbstractPlant, u0, x_guess=None, params=None, *,
         else:
             break  # no decrease along the Newton direction: a local minimum of |F| or a singular J
         z, F, J = z + step * dz, Fn, Jn
+    return z, F, J, it
 
+
+def _not_converged(F, J, it, labels, atol, max_iter) -> SimulationError:
+    """The error saying where the residual is largest and what to try."""
     resid = float(np.max(np.abs(F)))
-    converged = bool(resid <= atol)
-    if not converged and raise_on_failure:
-        worst = labels[int(np.argmax(np.abs(F)))]
-        rank = np.linalg.matrix_rank(J) if np.all(np.isfinite(J)) else -1
-        why = (f"the Jacobian has rank {rank} < {min(J.shape)} (no unique equilibrium: check free_inputs "
-               "and fix_outputs)" if 0 <= rank < min(J.shape) else
-               "Newton stalled: try a better x_guess" if it < max_iter else "try a larger max_iter")
-        raise SimulationError(f"find_operating_point did not converge after {it} iterations: max |F| = "
-                              f"{resid:.3g} > atol = {atol:g}, largest at {worst!r}; {why}")
-    x = z[:n]
-    u = u0.copy()
-    u[free] = z[n:]
-    y = np.asarray(jax.jit(lambda x, u: plant.g(t, x, u, p))(jnp.asarray(x), jnp.asarray(u)))
-    return OperatingPoint(x=x, u=u, y=y, states=tuple(plant.states), inputs=tuple(plant.inputs),
-                          outputs=tuple(plant.outputs), residual=resid, iterations=it, converged=converged)
+    worst = labels[int(np.argmax(np.abs(F)))]
+    rank = np.linalg.matrix_rank(J) if np.all(np.isfinite(J)) else -1
+    why = (f"the Jacobian has rank {rank} < {min(J.shape)} (no unique equilibrium: check free_inputs "
+           "and fix_outputs)" if 0 <= rank < min(J.shape) else
+           "Newton stalled: try a better x_guess" if it < max_iter else "try a larger max_iter")
+    return SimulationError(f"find_operating_point did not converge after {it} iterations: max |F| = "
+                           f"{resid:.3g} > atol = {atol:g}, largest at {worst!r}; {why}")

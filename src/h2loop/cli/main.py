@@ -14,20 +14,40 @@ __all__ = ["main"]
 
 def _parser() -> argparse.ArgumentParser:
     from .. import __version__
+    from .route import add_route_parser
 
     p = argparse.ArgumentParser(prog="h2loop", description="Simulate hydrogen and fuel-cell systems and "
                                 "design their control loops.")
     p.add_argument("--version", action="version", version=f"h2loop {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    for add in (_add_run, _add_params, _add_reproduce, _add_study, _add_sweep, _add_fit, _add_demo,
+                add_route_parser):
+        add(sub)
+    return p
 
+
+def _out(parser, help="output folder"):
+    parser.add_argument("--out", required=True, help=help)
+
+
+def _overrides(parser, help):
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=help)
+
+
+def _quick(parser, help="reduced runs (seconds instead of minutes)"):
+    parser.add_argument("--quick", action="store_true", help=help)
+
+
+def _add_run(sub):
     r = sub.add_parser("run", help="simulate one scenario file", description="Simulate a scenario file and "
                        "write trajectory.parquet, trajectory.csv, summary.json and overview.png to --out.")
     r.add_argument("scenario", help="scenario file (TOML)")
-    r.add_argument("--out", required=True, help="output folder")
-    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a key of the scenario file, e.g. plant.stack.cells=30 (repeatable)")
+    _out(r)
+    _overrides(r, "override a key of the scenario file, e.g. plant.stack.cells=30 (repeatable)")
     r.set_defaults(func=_cmd_run)
 
+
+def _add_params(sub):
     pr = sub.add_parser("params", help="list or show parameter sets",
                         description="List the registered parameter sets or show one with units and sources.")
     psub = pr.add_subparsers(dest="params_command", metavar="ACTION")
@@ -38,31 +58,36 @@ def _parser() -> argparse.ArgumentParser:
     ps.set_defaults(func=_cmd_params_show)
     pr.set_defaults(func=lambda a: _usage(pr))
 
+
+def _add_reproduce(sub):
     rp = sub.add_parser("reproduce", help="reproduce a seed study", description="Reproduce a study's tables "
                         "and figures next to the published numbers (comparison.csv, report.md, figures).")
     rp.add_argument("study", help="hung2020, maghfiroh2020, garcia2012, ethanol_bicycle, hybrid_bicycle or all")
-    rp.add_argument("--out", required=True, help="output folder")
-    rp.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
+    _out(rp)
+    _quick(rp)
     rp.set_defaults(func=_cmd_reproduce)
 
+
+def _add_study(sub):
     st = sub.add_parser("study", help="run one of h2loop's studies (e.g. ethanol_bicycle)",
                         description="Run a study into --out/<study>: summary, comparison.csv, report.md, figures "
                         "(the same studies as reproduce; ethanol_bicycle is the whole ethanol-to-wheel chain; "
                         "hybrid_bicycle runs its design sweeps through h2loop sweep, into OUT/hybrid_bicycle/sweeps).")
     st.add_argument("study", help="ethanol_bicycle, hybrid_bicycle, hung2020, maghfiroh2020 or garcia2012")
-    st.add_argument("--out", required=True, help="output folder")
-    st.add_argument("--quick", action="store_true", help="reduced runs (seconds instead of minutes)")
+    _out(st)
+    _quick(st)
     st.set_defaults(func=_cmd_reproduce)
 
+
+def _add_sweep(sub):
     sw = sub.add_parser("sweep", help="run a design sweep (or: sweep summary DIR, sweep plot DIR)",
                         description="Run every design of a sweep file as chunked, vmapped simulations; results "
                         "go to a Parquet dataset in --out, one row per design. Re-running finishes an "
                         "interrupted sweep without recomputing. See also `h2loop sweep summary --help` and "
                         "`h2loop sweep plot --help`.")
     sw.add_argument("sweep", help="sweep file (TOML)")
-    sw.add_argument("--out", required=True, help="output folder (the dataset)")
-    sw.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                    help="override a key of the sweep file, e.g. chunk_size=64")
+    _out(sw, "output folder (the dataset)")
+    _overrides(sw, "override a key of the sweep file, e.g. chunk_size=64")
     g = sw.add_mutually_exclusive_group()
     g.add_argument("--workers", type=int, metavar="N", help="start a local Dask cluster of N worker processes")
     g.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="use an existing dask.distributed cluster")
@@ -71,24 +96,23 @@ def _parser() -> argparse.ArgumentParser:
                     "(without it, a folder holding another sweep is refused)")
     sw.set_defaults(func=_cmd_sweep)
 
+
+def _add_fit(sub):
     f = sub.add_parser("fit", help="fit parameters to measured data", description="Fit the free parameters "
                        "of a fit file to its measured data by Levenberg-Marquardt with exact gradients through "
                        "the closed loop; write fit.json, fit.png and parameters.toml (the fitted set) to --out.")
     f.add_argument("fit", help="fit file (TOML)")
-    f.add_argument("--out", required=True, help="output folder")
-    f.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a key of the fit file, e.g. options.starts=16 (repeatable)")
+    _out(f)
+    _overrides(f, "override a key of the fit file, e.g. options.starts=16 (repeatable)")
     f.set_defaults(func=_cmd_fit)
 
+
+def _add_demo(sub):
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
                        description="Reproduce all studies into one report and print where it is.")
     d.add_argument("--out", default="results", help="output folder (default: results)")
-    d.add_argument("--quick", action="store_true", help="reduced runs")
+    _quick(d, "reduced runs")
     d.set_defaults(func=_cmd_demo)
-    from .route import add_route_parser
-
-    add_route_parser(sub)
-    return p
 
 
 def _sweep_tool_parser(tool: str) -> argparse.ArgumentParser:

@@ -254,6 +254,20 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     for key in data:
         if key not in _TOP:
             raise UnknownNameError("top-level key", key, _TOP)
+    ps = _parameter_set(data, name, base)
+    s = _simulation(data, name)
+    signals, units, by_distance = _signals(data.get("signals") or {}, base)
+    initial = _initial(data.get("initial") or {})
+    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
+                   for g in s.groups)
+    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
+    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
+    desc = data.get("description", "")
+    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance)
+
+
+def _parameter_set(data: dict, name: str, base) -> ParameterSet:
+    """The set ``params`` names, with the file's ``[plant]``/``[controller]`` overrides (tables checked)."""
     if "params" not in data:
         raise ScenarioError(f"{name}: needs 'params = \"NAME\"' naming a parameter set "
                             f"({', '.join(param_registry.names())})")
@@ -271,17 +285,24 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
                 raise UnknownNameError(f"parameter of set {ps.name!r}", key, close or ps.keys())
             _check_number_given(ps.parameters[key], key, value)
             overrides[key] = value
-    ps = ps.with_overrides(overrides)
+    return ps.with_overrides(overrides)
 
+
+def _simulation(data: dict, name: str) -> SimulationSection:
     sim = data.get("simulation")
     if not isinstance(sim, dict):
         raise ScenarioError(f"{name}: needs a [simulation] table with at least 'duration'")
     try:
-        s = SimulationSection.model_validate(sim)
+        return SimulationSection.model_validate(sim)
     except pydantic.ValidationError as e:
         raise _pydantic_error("simulation", e, SimulationSection) from None
+
+
+def _signals(tables: dict, base):
+    """``(signals, units, by_distance)`` of the ``[signals.NAME]`` tables: schedules of time (with their
+    declared units) and the signals given by distance (routes)."""
     signals, units, by_distance = {}, {}, {}
-    for sig_name, body in (data.get("signals") or {}).items():
+    for sig_name, body in tables.items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
         if body.get("kind") == "table":  # a column of a CSV/Parquet file (io/table_signal.py)
@@ -302,15 +323,14 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
         if section.unit is not None:
             units[sig_name] = section.unit
-    initial = data.get("initial") or {}
+    return signals, units, by_distance
+
+
+def _initial(initial: dict) -> dict:
+    """The ``[initial]`` table, every value a finite number within :data:`SIGNAL_LIMIT`."""
     for k, v in initial.items():
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise ScenarioError(f"initial.{k} = {v!r} is not a number")
         if not (math.isfinite(v) and abs(v) <= SIGNAL_LIMIT):
             raise ParameterError(f"initial.{k}", v, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
-    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
-                   for g in s.groups)
-    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
-    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
-    desc = data.get("description", "")
-    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance)
+    return initial

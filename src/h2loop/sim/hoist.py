@@ -96,31 +96,10 @@ def split(fun, inv, var):
     out_tree = jax.tree_util.tree_structure(jax.eval_shape(fun, inv, var))
     n_inv = len(jax.tree_util.tree_leaves(inv))
     consts = dict(zip(jaxpr.constvars, closed.consts, strict=True))
-    varying = set(jaxpr.invars[n_inv:])
-    inv_eqns, var_eqns = [], []
-    for eqn in jaxpr.eqns:
-        if eqn.effects or any(_is_var(v) and v in varying for v in eqn.invars):
-            var_eqns.append(eqn)
-            varying.update(eqn.outvars)
-        else:
-            inv_eqns.append(eqn)
+    inv_eqns, var_eqns, varying = _partition(jaxpr, n_inv)
     dtype = jnp.result_type(float)
-    packed, direct, seen = [], [], set()  # invariant values the varying part reads: packed or passed as they are
-    for v in [w for e in var_eqns for w in e.invars] + list(jaxpr.outvars):
-        if not _is_var(v) or v in varying or v in seen:
-            continue
-        seen.add(v)
-        packable = v not in consts and (jnp.issubdtype(v.aval.dtype, jnp.floating) and
-                                     jnp.finfo(v.aval.dtype).bits <= jnp.finfo(dtype).bits
-                                     or jnp.issubdtype(v.aval.dtype, jnp.bool_)
-                                     or jnp.issubdtype(v.aval.dtype, jnp.integer)
-                                     and jnp.iinfo(v.aval.dtype).bits <= 32)
-        (packed if packable else direct).append(v)
-    layout, offset = [], 0
-    for v in packed:
-        size = int(np.prod(v.aval.shape, dtype=int))
-        layout.append((v, offset, size))
-        offset += size
+    packed, direct = _read_by_varying(jaxpr, var_eqns, varying, consts, dtype)
+    layout = _layout(packed)
     direct_consts = [v for v in direct if v in consts]
     direct_other = [v for v in direct if v not in consts]
 
@@ -149,3 +128,44 @@ def split(fun, inv, var):
         return jax.tree_util.tree_unflatten(out_tree, outs)
 
     return pre, post
+
+
+def _partition(jaxpr, n_inv):
+    """``(inv_eqns, var_eqns, varying)``: the equations that depend on a varying input (or have effects), the
+    others, and the set of varying variables."""
+    varying = set(jaxpr.invars[n_inv:])
+    inv_eqns, var_eqns = [], []
+    for eqn in jaxpr.eqns:
+        if eqn.effects or any(_is_var(v) and v in varying for v in eqn.invars):
+            var_eqns.append(eqn)
+            varying.update(eqn.outvars)
+        else:
+            inv_eqns.append(eqn)
+    return inv_eqns, var_eqns, varying
+
+
+def _read_by_varying(jaxpr, var_eqns, varying, consts, dtype):
+    """The invariant values the varying part reads: ``(packed, direct)``, those packed into the float vector
+    (floats no wider than ``dtype``, booleans, integers of 32 bits at most) and those passed as they are."""
+    packed, direct, seen = [], [], set()
+    for v in [w for e in var_eqns for w in e.invars] + list(jaxpr.outvars):
+        if not _is_var(v) or v in varying or v in seen:
+            continue
+        seen.add(v)
+        packable = v not in consts and (jnp.issubdtype(v.aval.dtype, jnp.floating) and
+                                     jnp.finfo(v.aval.dtype).bits <= jnp.finfo(dtype).bits
+                                     or jnp.issubdtype(v.aval.dtype, jnp.bool_)
+                                     or jnp.issubdtype(v.aval.dtype, jnp.integer)
+                                     and jnp.iinfo(v.aval.dtype).bits <= 32)
+        (packed if packable else direct).append(v)
+    return packed, direct
+
+
+def _layout(packed):
+    """``(variable, offset, size)`` of each packed value in the vector."""
+    layout, offset = [], 0
+    for v in packed:
+        size = int(np.prod(v.aval.shape, dtype=int))
+        layout.append((v, offset, size))
+        offset += size
+    return layout

@@ -8,7 +8,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from ..core.errors import H2loopError, ParameterError
+from ..core.errors import H2loopError, ParameterError, UnknownNameError
 from ..core.scenario import Scenario, ratio
 from ..core.signal_units import signal_label, signal_units
 from ..core.solver import AbstractSolver
@@ -58,6 +58,27 @@ class Plan:
 
 def make_plan(plant, controllers, scenario: Scenario) -> Plan:
     """Check that the plant, controllers and scenario fit together and fix the loop structure."""
+    tick, multiples, n_ticks, log_every = _ticks(controllers, scenario)
+    written = {v.name for c in controllers for v in c.outputs}
+    signal_names = tuple(scenario.signals)
+    input_names = tuple(v.name for v in plant.inputs)
+    for name in input_names:
+        if name not in written and name not in scenario.signals:
+            raise H2loopError(
+                f"plant input {name!r} of {type(plant).__name__} is written by no controller and given by no "
+                f"signal: add a signal named {name!r} to the scenario (signals.{name})")
+    initial = _initial(plant, scenario)
+    solver = from_options(scenario.solver)
+    solver.check(plant)
+    cols, extra_keys = _columns(plant, controllers, scenario, input_names, written)
+    _check_size(n_ticks, log_every, tick, scenario, len(cols))
+    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, solver, tuple(cols),
+                tuple(extra_keys), tuple(initial))
+
+
+def _ticks(controllers, scenario):
+    """``(tick, multiples, n_ticks, log_every)``: the base tick, each controller's period in ticks, the ticks
+    of the run and the ticks between logged rows."""
     times = [float(c.sample_time) for c in controllers]
     for c, ts in zip(controllers, times, strict=True):
         if not (ts > 0 and math.isfinite(ts)):
@@ -74,30 +95,27 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
         if n_ticks % log_every:
             raise ParameterError("simulation.log_interval", scenario.log_interval,
                                  f"a divisor of the duration {scenario.duration:g} s")
+    return tick, multiples, n_ticks, log_every
 
-    written = {v.name for c in controllers for v in c.outputs}
-    signal_names = tuple(scenario.signals)
-    input_names = tuple(v.name for v in plant.inputs)
-    for name in input_names:
-        if name not in written and name not in scenario.signals:
-            raise H2loopError(
-                f"plant input {name!r} of {type(plant).__name__} is written by no controller and given by no "
-                f"signal: add a signal named {name!r} to the scenario (signals.{name})")
+
+def _initial(plant, scenario) -> list[tuple[int, float]]:
+    """``(state index, value)`` of each initial value the scenario sets (by state name or label)."""
     known_states = {v.name: i for i, v in enumerate(plant.states)} | {
         v.label: i for i, v in enumerate(plant.states)}
     initial = []
     for name, value in scenario.initial_state.items():
         if name not in known_states:
-            from ..core.errors import UnknownNameError
-
             raise UnknownNameError(f"state of {type(plant).__name__} (initial.{name})", name,
                                    [v.name for v in plant.states])
         if not math.isfinite(float(value)):
             raise ParameterError(f"initial.{name}", value, "a finite number")
         initial.append((known_states[name], float(value)))
+    return initial
 
-    solver = from_options(scenario.solver)
-    solver.check(plant)
+
+def _columns(plant, controllers, scenario, input_names, written):
+    """The logged column labels and the bus keys of the extra ones (controller outputs that feed no plant
+    input, then signals that are neither plant inputs nor controller outputs)."""
     cols = ["time [s]"] + [v.label for v in plant.states] + [v.label for v in plant.inputs]
     cols += [v.label for v in plant.outputs]
     seen = set(cols)
@@ -108,6 +126,7 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
                 cols.append(v.label)
                 extra_keys.append(v.name)
                 seen.add(v.label)
+    signal_names = tuple(scenario.signals)
     units = signal_units(plant, controllers, signal_names, scenario.units)
     for name in signal_names:
         if name not in input_names and name not in written:
@@ -119,9 +138,7 @@ def make_plan(plant, controllers, scenario: Scenario) -> Plan:
     if len(set(cols)) != len(cols):
         dup = sorted({c for c in cols if cols.count(c) > 1})
         raise H2loopError(f"{type(plant).__name__}: duplicate signal labels {dup}")
-    _check_size(n_ticks, log_every, tick, scenario, len(cols))
-    return Plan(tick, n_ticks, log_every, multiples, signal_names, input_names, solver, tuple(cols),
-                tuple(extra_keys), tuple(initial))
+    return cols, extra_keys
 
 
 def _check_size(n_ticks, log_every, tick, scenario, n_columns):
