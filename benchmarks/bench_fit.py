@@ -33,8 +33,8 @@ import numpy as np
 
 import h2loop  # noqa: F401  (float64)
 from h2loop.fitting.problem import dense_jvp
-from h2loop.io.run import prepare
 from h2loop.io.scenario_file import load_scenario
+from h2loop.run import prepare
 from h2loop.sim.engine import run
 from h2loop.sim.plan import make_plan
 

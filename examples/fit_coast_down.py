@@ -21,8 +21,8 @@ TRUTH = {"plant.bike.drag_area": 0.42, "plant.bike.rolling_coefficient": 0.0068}
 def make_data(path):
     import pandas as pd
 
-    from h2loop.io.run import prepare
     from h2loop.io.scenario_file import load_scenario
+    from h2loop.run import prepare
 
     system, scenario = prepare(load_scenario(HERE / "coast_down.toml"))
     pp, cps = system.values_for(TRUTH)

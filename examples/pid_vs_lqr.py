@@ -12,7 +12,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from h2loop.io import load_scenario, run_spec  # noqa: E402
+from h2loop.io import load_scenario  # noqa: E402
+from h2loop.run import run_spec  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")

@@ -1,7 +1,12 @@
 """The layering of ARCHITECTURE.md, checked on the import statements of every source file (AST).
 
 core/ imports nothing else of h2loop; models/ and controllers/ import only core/; sim/ and analysis/ import
-only core/ (never a concrete model). Oracle: the rule table itself.
+only core/ (never a concrete model). Above them, each package imports only from tiers below its own (or its
+own package): io/ reads and writes files and runs nothing (core/, params/); systems/ binds models,
+controllers and parameter sets (and reads route files through io/); plot/ draws (writing through io/'s atomic
+files); run/ is one run of a scenario file (io → systems → sim → plot); sweep/ and fitting/ build on run/;
+studies/ on all of these; cli/ on everything. Imports inside functions count too. Oracle: the rule table
+itself, which is acyclic (checked), so no two packages import each other (io ↔ plot, io ↔ systems).
 """
 
 import ast
@@ -10,14 +15,37 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "h2loop"
+ROOT = "<root>"  # the package itself: ``import h2loop`` (float64 on a worker), ``from .. import __version__``
+TIERS = [
+    ("core",),
+    ("params", "models", "controllers"),
+    ("sim", "analysis"),
+    ("io",),
+    ("systems", "plot"),
+    ("run",),
+    ("sweep", "fitting"),
+    ("studies",),
+    ("cli",),
+]
+TIER = {pkg: i for i, names in enumerate(TIERS) for pkg in names}
+_BELOW = {pkg: {q for q in TIER if TIER[q] < TIER[pkg]} for pkg in TIER}
 ALLOWED = {
     "core": {"core"},
+    "params": {"core", "params"},
     "models": {"core", "models"},
     "controllers": {"core", "controllers"},
     "sim": {"core", "sim"},
     "analysis": {"core", "analysis"},
+    "io": {"core", "params", "io"},
+    "systems": {"core", "params", "models", "controllers", "sim", "analysis", "io", "systems"},
+    "plot": {"core", "io", "plot"},
+    "run": {"core", "io", "sim", "systems", "plot", "run", ROOT},
+    "sweep": _BELOW["sweep"] | {"sweep", ROOT},
+    "fitting": _BELOW["fitting"] | {"fitting", ROOT},
+    "studies": _BELOW["studies"] | {"studies", ROOT},
+    "cli": _BELOW["cli"] | {"cli", ROOT},
 }
-SOURCES = sorted(p for p in SRC.rglob("*.py") if p.relative_to(SRC).parts[0] in ALLOWED)
+SOURCES = sorted(p for p in SRC.rglob("*.py") if len(p.relative_to(SRC).parts) > 1)
 
 
 def _h2loop_imports(path: Path):
@@ -30,7 +58,7 @@ def _h2loop_imports(path: Path):
             for a in node.names:
                 parts = a.name.split(".")
                 if parts[0] == "h2loop":
-                    yield (parts[1] if len(parts) > 1 else "<root>"), node.lineno
+                    yield (parts[1] if len(parts) > 1 else ROOT), node.lineno
         elif isinstance(node, ast.ImportFrom):
             if node.level == 0:
                 parts = (node.module or "").split(".")
@@ -39,7 +67,7 @@ def _h2loop_imports(path: Path):
                         yield parts[1], node.lineno
                     else:
                         for a in node.names:
-                            yield a.name, node.lineno
+                            yield _root_name(a.name), node.lineno
             else:
                 base = pkg[: len(pkg) - (node.level - 1)] if node.level > 1 else pkg
                 target = base + ((node.module or "").split(".") if node.module else [])
@@ -47,7 +75,24 @@ def _h2loop_imports(path: Path):
                     yield target[0], node.lineno
                 else:  # "from .. import x" at the package root
                     for a in node.names:
-                        yield a.name, node.lineno
+                        yield _root_name(a.name), node.lineno
+
+
+def _root_name(name: str) -> str:
+    """A package imported from the root (``from .. import io``), else the root itself (``__version__``)."""
+    return name if (SRC / name).is_dir() else ROOT
+
+
+def test_every_package_has_a_layer():
+    packages = {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    assert packages == set(ALLOWED) == set(TIER), "a package without a layer: add it to TIERS and ALLOWED"
+
+
+def test_the_rule_table_is_acyclic():
+    """Each allowed import points to a lower tier (or within the package), so no import cycle is allowed."""
+    for pkg, allowed in ALLOWED.items():
+        up = sorted(q for q in allowed - {pkg, ROOT} if TIER[q] >= TIER[pkg])
+        assert not up, f"{pkg} may import {up}, not below it"
 
 
 @pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(SRC)))
@@ -66,3 +111,13 @@ def test_checker_catches_a_violation(tmp_path):
     finally:
         fake.unlink()
     assert found == {"sim", "models"}
+
+
+def test_checker_sees_the_root_and_packages_imported_from_it():
+    fake = SRC / "io" / "_probe_violation.py"
+    try:
+        fake.write_text("from .. import __version__\nfrom .. import plot\n\ndef f():\n    import h2loop.run\n")
+        found = {m for m, _ in _h2loop_imports(fake)}
+    finally:
+        fake.unlink()
+    assert found == {ROOT, "plot", "run"}

@@ -153,8 +153,8 @@ def test_fit_where_the_simulation_fails_raises():
 
 
 def _bicycle(duration, overrides=None):
-    from h2loop.io.run import prepare
     from h2loop.io.scenario_file import load_scenario
+    from h2loop.run import prepare
 
     spec = load_scenario("scenarios/hung2020_flat.toml", {"simulation.duration": duration} | (overrides or {}))
     return prepare(spec)

@@ -17,7 +17,7 @@ import h2loop
 from h2loop.core.errors import H2loopError, UnknownNameError
 from h2loop.core.signal import Constant
 from h2loop.io import load_scenario
-from h2loop.io.run import prepare
+from h2loop.run import prepare
 from h2loop.sim import stack
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -108,7 +108,7 @@ SIGNAL_CASES = [  # (name, signals from the scenario, error type, message)
 @pytest.mark.parametrize("fn", ["simulate", "batch"])
 def test_a_signal_that_would_do_nothing_is_refused(loop, name, signals, exc, hint, fn):
     """Oracle: the valid signals are the plant inputs no controller writes (``disturbance``) and what the PI
-    reads (``reference``); the CLI refuses the same names (:func:`h2loop.io.run.prepare`)."""
+    reads (``reference``); the CLI refuses the same names (:func:`h2loop.run.prepare`)."""
     system, scenario = loop
     bad = dataclasses.replace(scenario, signals=signals(scenario))
     kw = {"controller_params": stack([_ctrl(loop), _ctrl(loop)])} if fn == "batch" else {}

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-import h2loop.io
+import h2loop.run
 from h2loop.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,7 +31,7 @@ def _no_simulation(monkeypatch):
     def fail(*a, **k):
         raise AssertionError("simulated although --out is unusable")
 
-    monkeypatch.setattr(h2loop.io, "run_spec", fail)
+    monkeypatch.setattr(h2loop.run, "run_spec", fail)
     monkeypatch.setattr("h2loop.sweep.run_sweep", fail)
     monkeypatch.setattr("h2loop.cli.reproduce.reproduce", fail)
 
@@ -99,7 +99,7 @@ def test_rerun_replaces_the_set_as_a_whole_and_a_failed_rerun_changes_nothing(tm
     assert all(second[k] != first[k] for k in ("trajectory.csv", "trajectory.parquet", "summary.json"))
     capsys.readouterr()
     # a full disk while the CSV is written, then an interrupt while the figure is drawn: the second set stays
-    import h2loop.io.run as run_mod
+    import h2loop.run.files as run_mod
 
     def full(*a, **k):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))

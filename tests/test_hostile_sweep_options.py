@@ -105,12 +105,12 @@ def test_out_of_memory_is_one_line(tmp_path, capsys, monkeypatch):
     """Oracle: the CLI contract; XLA's error text as jax raises it when an allocation fails."""
     import jax
 
-    import h2loop.io
+    import h2loop.run
 
     def exhausted(*a, **k):
         raise jax.errors.JaxRuntimeError("RESOURCE_EXHAUSTED: Out of memory allocating 480000000048 bytes.")
 
-    monkeypatch.setattr(h2loop.io, "run_spec", exhausted)
+    monkeypatch.setattr(h2loop.run, "run_spec", exhausted)
     out = tmp_path / "o"
     code = main(["run", str(ROOT / "scenarios" / "first_order_pi.toml"), "--out", str(out)])
     err = _one_line(capsys, code, "h2loop: error: out of memory (Out of memory allocating 480000000048 bytes.)")

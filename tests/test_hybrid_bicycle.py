@@ -127,7 +127,8 @@ def test_finish_tick_cuts_the_summary():
 def test_sweep_metrics_equal_single_runs(tmp_path):
     """Oracle: the System contract, a sweep's design i equals the run of design i alone (its own cells and
     capacity: C-rates, cycles and the ramp memory P_idle depend on them)."""
-    from h2loop.io import load_scenario, run_spec
+    from h2loop.io import load_scenario
+    from h2loop.run import run_spec
     from h2loop.sweep import load_sweep, run_sweep
     from h2loop.sweep.dataset import load_results
 

@@ -10,8 +10,9 @@ import pytest
 
 from h2loop.cli.main import main
 from h2loop.core import ParameterError, ScenarioError
-from h2loop.io import load_scenario, run_spec
+from h2loop.io import load_scenario
 from h2loop.io.route_file import read_route, reference_route
+from h2loop.run import run_spec
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 BUILTIN = (SCENARIOS / "hybrid_bicycle.toml").read_text()

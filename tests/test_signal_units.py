@@ -14,10 +14,10 @@ import pytest
 from h2loop import params
 from h2loop.controllers import PID
 from h2loop.core import ParameterError, Scenario
-from h2loop.io.run import prepare
 from h2loop.io.scenario_file import load_scenario
 from h2loop.models import LinearPlant
 from h2loop.models.reformer import OUTPUTS
+from h2loop.run import prepare
 from h2loop.sim.plan import make_plan
 from h2loop.systems import build
 

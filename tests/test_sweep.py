@@ -19,7 +19,7 @@ import pytest
 
 import h2loop
 from h2loop.cli.main import main
-from h2loop.io.run import prepare
+from h2loop.run import prepare
 from h2loop.sweep import load_sweep, read_results, run_sweep
 from h2loop.sweep.designs import design_key, designs
 from h2loop.sweep.runner import run_chunk

@@ -11,7 +11,7 @@ import jax
 import numpy as np
 import pytest
 
-from h2loop.io.run import prepare
+from h2loop.run import prepare
 from h2loop.sweep import load_sweep
 from h2loop.sweep.bound import all_bound, bound_chunk
 from h2loop.sweep.runner import _built_chunk

@@ -11,8 +11,8 @@ import pytest
 
 from h2loop.cli.main import main
 from h2loop.core import ParameterError
-from h2loop.io.run import prepare
 from h2loop.io.scenario_file import load_scenario
+from h2loop.run import prepare
 
 SET = """[set]
 name = "mine"

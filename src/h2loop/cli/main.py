@@ -180,9 +180,9 @@ def _enable_cache():
 def _cmd_run(args):
     from pathlib import Path
 
-    from ..io import load_scenario, parse_overrides, run_spec, write_run
+    from ..io import load_scenario, parse_overrides
     from ..io.outdir import check_out_dir
-    from ..io.run import RUN_FILES
+    from ..run import RUN_FILES, run_spec, write_run
     from .console import console
 
     spec = load_scenario(args.scenario, parse_overrides(args.overrides))

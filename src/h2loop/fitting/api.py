@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..io.run import prepare
 from ..io.table_signal import read_table
+from ..run import prepare
 from .problem import make_problem
 from .result import FitResult
 from .solve import solve
@@ -63,7 +63,7 @@ def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, 
     system : System
         A built system with a parameter binding (``h2loop.systems.build``).
     scenario : Scenario
-        The run, with the system's signals and initial state (``h2loop.io.run.prepare``).
+        The run, with the system's signals and initial state (``h2loop.run.prepare``).
     data : dict or None
         ``"time [s]"`` and each matched column (arrays of one length, times within the run); None when only
         scalar targets are fitted.

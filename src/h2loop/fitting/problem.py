@@ -132,7 +132,7 @@ def make_problem(system, scenario, free: dict, match: dict, data: dict | None, t
     system : System
         Built system (plant, controllers, binding).
     scenario : Scenario
-        With the system's signals and initial state merged (:func:`h2loop.io.run.prepare`).
+        With the system's signals and initial state merged (:func:`h2loop.run.prepare`).
     free : dict
         ``key -> (start, lo, hi)``.
     match : dict

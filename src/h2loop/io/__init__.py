@@ -1,7 +1,9 @@
-"""Files in and out: scenario files, results (Parquet, CSV, JSON), atomic writes."""
+"""Files in and out: scenario files, results (Parquet, CSV, JSON), route and table files, atomic writes.
 
-from .run import run_spec as run_spec
-from .run import write_run as write_run
+Below :mod:`h2loop.systems` and :mod:`h2loop.plot`: io reads and writes, it runs nothing (a run of a scenario
+file is :mod:`h2loop.run`).
+"""
+
 from .scenario_file import ScenarioSpec as ScenarioSpec
 from .scenario_file import load_scenario as load_scenario
 from .scenario_file import parse_overrides as parse_overrides

@@ -153,12 +153,6 @@ class ScenarioSpec:
     source: str
     distance_signals: dict = dataclasses.field(default_factory=dict)
 
-    def system(self):
-        """Build the system the parameter set names, with the file's signals by distance (a user's route)."""
-        from ..systems import build
-
-        return build(self.params, self.distance_signals)
-
 
 def parse_overrides(items) -> dict:
     """``["a.b=1", "c=true"]`` → ``{"a.b": 1, "c": True}``; values are TOML literals, else strings."""

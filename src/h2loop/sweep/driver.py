@@ -98,7 +98,7 @@ def _check_keep(spec, n_designs: int):
     """A chunk's logged trajectories fit in memory, and the kept trajectory columns exist (checked here when
     the system derives no columns after the run)."""
     from ..core.errors import UnknownNameError
-    from ..io.run import prepare
+    from ..run import prepare
     from ..sim.plan import make_plan
 
     system, scenario = prepare(spec.base)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 from concurrent.futures import ThreadPoolExecutor
 
-from ..io.run import prepare
+from ..run import prepare
 from .dataset import write_part
 from .designs import sweep_fingerprint
 from .runner import run_chunk

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core.errors import H2loopError
 from ..core.trajectory import Trajectory
-from ..io.run import prepare
+from ..run import prepare
 from ..sim import batch, stack, status_message
 from .bound import all_bound, bound_chunk
 from .designs import design_key

@@ -22,7 +22,7 @@ __all__ = ["System"]
 
 @dataclasses.dataclass(frozen=True)
 class System:
-    """What :func:`h2loop.io.run_scenario` needs to simulate a study system.
+    """What :func:`h2loop.run.run_spec` needs to simulate a study system.
 
     Parameters
     ----------

@@ -1,10 +1,4 @@
-"""``run_scenario``: a validated scenario file → simulation → the result files of ``h2loop run``.
-
-Writes ``trajectory.parquet``, ``trajectory.csv``, ``summary.json`` and ``overview.png`` into a temporary
-sibling of the output folder, which replaces the folder as a whole once all four are written
-(:func:`~h2loop.io.outdir.replace_folder`); nothing is written when validation or the simulation fails, and a
-failed write (a full disk) leaves the earlier results as they were.
-"""
+"""A validated scenario file → its system and scenario (:func:`prepare`) → one simulation (:func:`run_spec`)."""
 
 from __future__ import annotations
 
@@ -13,14 +7,10 @@ import time
 
 from .. import __version__
 from ..core.scenario import Scenario
+from ..io.scenario_file import ScenarioSpec
 from ..sim import simulate
-from .results import write_csv, write_json, write_parquet
-from .scenario_file import ScenarioSpec
 
-__all__ = ["run_spec", "write_run", "prepare", "RUN_FILES"]
-
-RUN_FILES = frozenset({"trajectory.parquet", "trajectory.csv", "summary.json", "overview.png"})
-"""The files of a run folder: an existing ``--out`` holding only these is replaced by a new run."""
+__all__ = ["run_spec", "prepare"]
 
 
 def prepare(spec: ScenarioSpec, params=None):
@@ -83,24 +73,3 @@ def _check_signals(system, scenario: Scenario, given=()):
             raise UnknownNameError(f"signal of system {type(system.plant).__name__} (signals.{name})", name,
                                    known)
     signal_units(system.plant, system.controllers, scenario.signals, scenario.units)
-
-
-def write_run(out_dir, system, traj, summary) -> dict:
-    """Write the four result files as one set replacing ``out_dir``; return their final paths by kind."""
-    from ..core.errors import H2loopError
-    from ..plot.overview import overview_figure
-    from .outdir import check_out_dir, replace_folder
-
-    out = check_out_dir(out_dir, RUN_FILES)
-    try:
-        with replace_folder(out) as tmp:
-            write_parquet(traj, tmp / "trajectory.parquet")
-            write_csv(traj, tmp / "trajectory.csv")
-            write_json(summary, tmp / "summary.json")
-            overview_figure(traj, system.overview, tmp / "overview.png",
-                            title=f"{summary['parameter set']}: {summary['description']}")
-    except OSError as e:
-        raise H2loopError(f"cannot write the results to {str(out)!r}: {e.strerror or e}; nothing was "
-                          "changed there") from None
-    return {name: out / name for name in ("trajectory.parquet", "trajectory.csv", "summary.json",
-                                          "overview.png")}
