@@ -79,6 +79,26 @@ def rga(G) -> np.ndarray:
     -------
     numpy.ndarray
         Same shape as ``G``; complex when ``G`` is. Take ``abs`` for the magnitudes usually plotted.
+
+    See Also
+    --------
+    rga_number : the distance of a pairing's RGA from the identity.
+    h2loop.analysis.frequency_response : the stack of ``G(jω)`` whose RGA is taken over frequency.
+
+    Examples
+    --------
+    For a 2×2 gain ``[[a, b], [c, d]]`` the RGA is ``[[λ, 1 − λ], [1 − λ, λ]]`` with
+    ``λ = a d / (a d − b c)``; for ``[[1, 2], [3, 4]]``, ``λ = 4 / (4 − 6) = −2`` (a negative diagonal: pair
+    the off-diagonal instead, whose relative gain is 3):
+
+    >>> from h2loop.analysis import rga
+    >>> rga([[1.0, 2.0], [3.0, 4.0]]).round(12).tolist()
+    [[-2.0, 3.0], [3.0, -2.0]]
+
+    Rows and columns of an RGA sum to one; a diagonal plant has the identity:
+
+    >>> rga([[2.0, 0.0], [0.0, 5.0]]).tolist()
+    [[1.0, 0.0], [0.0, 1.0]]
     """
     G = _matrix(G, stack=True)
     return G * np.swapaxes(np.linalg.pinv(G), -1, -2)

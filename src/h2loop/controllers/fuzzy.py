@@ -151,6 +151,28 @@ class MamdaniFIS(eqx.Module):
     default : float
         Output where no rule fires (default: the middle of the output universe).
     name : str
+
+    See Also
+    --------
+    parse_rule : the rule text.
+    h2loop.controllers.fuzzy_pid : a fuzzy-tuned PID built on it.
+
+    Examples
+    --------
+    One input ``e`` on [-1, 1] with terms N and P crossing at 0, and two rules onto an output ``u`` on [0, 1]
+    whose terms LO and HI are triangles symmetric about 0.2 and 0.8. At ``e = 1`` only HI fires, so the
+    centroid is HI's centre 0.8; at ``e = 0`` both fire at one half and the aggregate is symmetric about 0.5:
+
+    >>> import numpy as np
+    >>> from h2loop.controllers.fuzzy import MamdaniFIS
+    >>> fis = MamdaniFIS(
+    ...     [("e", (-1.0, 1.0), [("N", "trimf", [-3.0, -1.0, 1.0]), ("P", "trimf", [-1.0, 1.0, 3.0])])],
+    ...     ("u", (0.0, 1.0), [("LO", "trimf", [0.0, 0.2, 0.4]), ("HI", "trimf", [0.6, 0.8, 1.0])]),
+    ...     ["IF e IS N THEN u IS LO", "IF e IS P THEN u IS HI"])
+    >>> fis.firing(np.array(1.0)).tolist(), fis.firing(np.array(0.0)).tolist()
+    ([0.0, 1.0], [0.5, 0.5])
+    >>> np.round(fis(np.array([1.0, 0.0, -1.0])), 9).tolist()
+    [0.8, 0.5, 0.2]
     """
 
     inputs: tuple = eqx.field(static=True)

@@ -72,6 +72,27 @@ def lqr(A, B, Q, R, N=None):
         Stabilising solution of the Riccati equation.
     E : ndarray (n,)
         Eigenvalues of ``A - BK``.
+
+    See Also
+    --------
+    dlqr : the discrete-time design.
+    LQRTracking : state feedback with integral action, designed by this.
+
+    Examples
+    --------
+    The scalar plant ``x' = a x + b u`` has the Riccati solution ``S = r (a + sqrt(a² + b² q / r)) / b²``; for
+    ``a = b = r = 1``, ``q = 3`` it is ``S = 1 + 2 = 3``, so ``K = b S / r = 3`` and the closed-loop pole is
+    ``a - b K = -2``:
+
+    >>> from h2loop.controllers.lqr import lqr
+    >>> K, S, E = lqr([[1.0]], [[1.0]], [[3.0]], [[1.0]])
+    >>> K.round(12).tolist(), S.round(12).tolist(), E.real.round(12).tolist()
+    ([[3.0]], [[3.0]], [-2.0])
+
+    With ``a = 0`` it is python-control's textbook check ``S = sqrt(q r)``:
+
+    >>> bool(abs(lqr([[0.0]], [[1.0]], [[4.0]], [[9.0]])[1][0, 0] - 6.0) < 1e-12)
+    True
     """
     A, B, Q, R, N = _mats(A, B, Q, R, N)
     S = _riccati("solve_continuous_are", A, B, Q, R, N)
@@ -81,7 +102,25 @@ def lqr(A, B, Q, R, N=None):
 
 def dlqr(A, B, Q, R, N=None):
     """Discrete-time LQR: ``(K, S, E)`` as python-control's ``dlqr`` returns them (parameters as :func:`lqr`,
-    for ``x_{k+1} = A x_k + B u_k``)."""
+    for ``x_{k+1} = A x_k + B u_k``).
+
+    See Also
+    --------
+    lqr : the continuous-time design.
+
+    Examples
+    --------
+    For the scalar ``x_{k+1} = x_k + u_k`` with ``q = r = 1`` the Riccati equation ``S = S - S² / (S + 1) + 1``
+    reduces to ``S² = S + 1``: ``S`` is the golden ratio ``φ = (1 + √5) / 2``, the gain ``K = S / (S + 1) =
+    1 / φ`` and the closed-loop pole ``1 - K = 1 / φ²``:
+
+    >>> import math
+    >>> from h2loop.controllers.lqr import dlqr
+    >>> K, S, E = dlqr([[1.0]], [[1.0]], [[1.0]], [[1.0]])
+    >>> phi = (1 + math.sqrt(5)) / 2
+    >>> [bool(abs(v - w) < 1e-12) for v, w in ((S[0, 0], phi), (K[0, 0], 1 / phi), (E[0].real, phi ** -2))]
+    [True, True, True]
+    """
     A, B, Q, R, N = _mats(A, B, Q, R, N)
     S = _riccati("solve_discrete_are", A, B, Q, R, N)
     K = np.linalg.solve(B.T @ S @ B + R, B.T @ S @ A + N.T)

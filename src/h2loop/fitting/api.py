@@ -35,6 +35,45 @@ def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
     Returns
     -------
     FitResult
+
+    See Also
+    --------
+    fit_system : the same fit of a built system to data in memory.
+    h2loop.fitting.spec : the fit file's format.
+
+    Examples
+    --------
+    The textbook first-order lag under its PI loop (time constant 5 s) makes the data; a fit of the time
+    constant started at 3 s finds 5 s again in a few Levenberg-Marquardt steps:
+
+    >>> import pathlib, tempfile
+    >>> import numpy as np
+    >>> import h2loop
+    >>> from h2loop.io import load_scenario
+    >>> from h2loop.run import prepare
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (d / "lag.toml").write_text('''params = "textbook_first_order"
+    ... [signals.reference]
+    ... kind = "step"
+    ... time = 0.0
+    ... before = 0.0
+    ... after = 1.0
+    ... [simulation]
+    ... duration = 5.0
+    ... step = 0.1''')
+    >>> system, scenario = prepare(load_scenario(d / "lag.toml"))
+    >>> tr = h2loop.simulate(system.plant, system.controllers, scenario)
+    >>> np.savetxt(d / "data.csv", np.c_[tr.t, tr["output [-]"]], delimiter=",",
+    ...            header="time [s],output [-]", comments="")
+    >>> _ = (d / "fit.toml").write_text('''scenario = "lag.toml"
+    ... data = "data.csv"
+    ... [free."plant.time_constant"]
+    ... start = 3.0
+    ... [match."output [-]"]
+    ... weight = 1.0''')
+    >>> result = h2loop.fit(d / "fit.toml")
+    >>> result.keys, result.values.round(6).tolist(), result.status, result.iterations < 20
+    (('plant.time_constant',), [5.0], 'converged', True)
     """
     spec = fit_file if isinstance(fit_file, FitSpec) else load_fit(fit_file, overrides)
     if out is not None:
