@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from collections.abc import Mapping
 
 from .errors import ParameterError
 from .signal import AbstractSignal, Constant
 from .solver import AbstractSolver
 
-__all__ = ["Scenario", "SolverOptions", "SOLVERS"]
+__all__ = ["Scenario", "SolverOptions", "SOLVERS", "Bound", "BOUNDS", "check_bound"]
 
 SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock", "ros34pw2", "cosim")
 """Solver names of scenario files: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff);
@@ -23,6 +24,47 @@ the Rosenbrock-W ROS34PW2, which keeps its Jacobian over many steps; the plant's
 (a plant with ``tick_advance``, e.g. the ethanol chain, whose components advance each with their own steps
 between ticks). Each names a solver class of :mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``,
 ``Kvaerno5``, ``ROS3``, ``ROS34PW2``, ``PlantTicks``)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Bound:
+    """The valid range of a scenario number: ``lo < v`` (``lo <= v`` when ``lo_closed``) and ``v <= hi``."""
+
+    lo: float
+    hi: float
+    unit: str = ""
+    lo_closed: bool = False
+    integer: bool = False
+
+    def contains(self, v) -> bool:
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral if self.integer else numbers.Real):
+            return False
+        return (self.lo <= v if self.lo_closed else self.lo < v) and v <= self.hi
+
+    def text(self) -> str:
+        kind = "an integer " if self.integer else ""
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{kind}{'>=' if self.lo_closed else '>'} {self.lo:g} and <= {self.hi:g}{unit}"
+
+
+BOUNDS = {
+    "duration": Bound(0.0, 1e9, "s"),
+    "step": Bound(0.0, 1e4, "s"),
+    "rtol": Bound(0.0, 1.0),
+    "atol": Bound(0.0, 1.0),
+    "max_steps": Bound(1, 10_000_000, lo_closed=True, integer=True),
+}
+"""The ranges of the ``[simulation]`` numbers (and of each ``[[simulation.groups]]``'s solver): the one place
+they are written; :class:`SolverOptions`, :class:`Scenario` and the solver objects check them, scenario files
+through them. ``log_interval`` and ``tick`` lie in ``(0, duration]``."""
+
+
+def check_bound(key: str, value, name: str | None = None) -> None:
+    """Raise a :class:`ParameterError` naming ``name`` (default ``simulation.<key>``) when ``value`` is outside
+    ``BOUNDS[key]``."""
+    bound = BOUNDS[key]
+    if not bound.contains(value):
+        raise ParameterError(name or f"simulation.{key}", value, bound.text())
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,12 +107,8 @@ class SolverOptions:
         object.__setattr__(self, "groups", groups)
         if self.method not in SOLVERS:
             raise ParameterError("simulation.solver", self.method, "one of " + ", ".join(SOLVERS))
-        for name, v, lo, hi in (("step", self.step, 0.0, 1e4), ("rtol", self.rtol, 0.0, 1.0),
-                                ("atol", self.atol, 0.0, 1.0)):
-            if not (lo < v <= hi):
-                raise ParameterError(f"simulation.{name}", v, f"({lo:g}, {hi:g}]")
-        if not (isinstance(self.max_steps, int) and self.max_steps >= 1):
-            raise ParameterError("simulation.max_steps", self.max_steps, "an integer >= 1")
+        for key in ("step", "rtol", "atol", "max_steps"):
+            check_bound(key, getattr(self, key))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,8 +144,7 @@ class Scenario:
     units: Mapping[str, str] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
-        if not (isinstance(self.duration, int | float) and 0 < self.duration <= 1e9):
-            raise ParameterError("simulation.duration", self.duration, "(0, 1e9] s")
+        check_bound("duration", self.duration)
         if not isinstance(self.solver, SolverOptions | AbstractSolver):
             raise ParameterError("solver", type(self.solver).__name__, "a SolverOptions or an AbstractSolver")
         sig = {k: (v if isinstance(v, AbstractSignal) else Constant(float(v))) for k, v in self.signals.items()}

@@ -59,26 +59,33 @@ class _Strict(pydantic.BaseModel):
 
 
 class GroupSection(_Strict):
-    """``[[simulation.groups]]``: components of a composite advanced by their own solver (multirate)."""
+    """``[[simulation.groups]]``: components of a composite advanced by their own solver (multirate).
+
+    Types and defaults only: the ranges are :data:`h2loop.core.scenario.BOUNDS`, checked by ``SolverOptions``.
+    """
 
     components: list[str] = pydantic.Field(min_length=1)
     solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
-    step: float = pydantic.Field(1e-3, gt=0, le=1e4)
-    rtol: float = pydantic.Field(1e-8, gt=0, le=1)
-    atol: float = pydantic.Field(1e-10, gt=0, le=1)
-    max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
+    step: float = 1e-3
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    max_steps: int = 4096
 
 
 class SimulationSection(_Strict):
-    """``[simulation]``: duration, solver, tolerances and logging; ``[[simulation.groups]]`` for multirate."""
+    """``[simulation]``: duration, solver, tolerances and logging; ``[[simulation.groups]]`` for multirate.
 
-    duration: float = pydantic.Field(gt=0, le=1e9)
+    Types and defaults only: the ranges are :data:`h2loop.core.scenario.BOUNDS`, checked by ``SolverOptions``
+    and ``Scenario``.
+    """
+
+    duration: float
     solver: Literal[SOLVERS] = "rk4"  # type: ignore[valid-type]
-    step: float = pydantic.Field(1e-3, gt=0, le=1e4)
-    rtol: float = pydantic.Field(1e-8, gt=0, le=1)
-    atol: float = pydantic.Field(1e-10, gt=0, le=1)
-    max_steps: int = pydantic.Field(4096, ge=1, le=10_000_000)
-    log_interval: float | None = pydantic.Field(None, gt=0)
+    step: float = 1e-3
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    max_steps: int = 4096
+    log_interval: float | None = None
     groups: list[GroupSection] = []
 
 
@@ -252,12 +259,20 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     s = _simulation(data, name)
     signals, units, by_distance = _signals(data.get("signals") or {}, base)
     initial = _initial(data.get("initial") or {})
-    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
-                   for g in s.groups)
+    groups = tuple((tuple(g.components), _group_options(i, g)) for i, g in enumerate(s.groups))
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
     scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
     desc = data.get("description", "")
     return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance)
+
+
+def _group_options(i: int, g: GroupSection) -> SolverOptions:
+    """The solver of ``[[simulation.groups]]`` number ``i``, its range errors naming ``simulation.groups[i]``."""
+    try:
+        return SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps)
+    except ParameterError as e:
+        raise ParameterError(e.name.replace("simulation.", f"simulation.groups[{i}].", 1), e.value,
+                             e.valid) from None
 
 
 def _parameter_set(data: dict, name: str, base) -> ParameterSet:

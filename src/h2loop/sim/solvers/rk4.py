@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from ...core.errors import ParameterError
+from ...core.scenario import check_bound
 from ...core.solver import AbstractSolver
 from ..rk4 import rk4_advance
 
@@ -32,8 +32,7 @@ class RK4(AbstractSolver):
     name: ClassVar[str] = "rk4"
 
     def __check_init__(self):
-        if not (0.0 < self.step <= 1e4):
-            raise ParameterError("simulation.step", self.step, "(0, 1e4] s")
+        check_bound("step", self.step)
 
     def steps(self, dt: float) -> int:
         """Number of equal steps over an interval of length ``dt``."""
