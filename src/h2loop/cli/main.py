@@ -341,24 +341,19 @@ def _safe(name):
     return "".join(ch if ch.isalnum() else "_" for ch in name)
 
 
-def _cmd_reproduce(args):
+def _cmd_reproduce(args, study=None):
+    """``h2loop reproduce STUDY``, ``h2loop study STUDY`` and (every study) ``h2loop demo``."""
     from ..io.outdir import check_out_dir
     from .reproduce import reproduce
 
     check_out_dir(args.out)
     _enable_cache()
-    reproduce(args.study, args.out, quick=args.quick)
+    reproduce(study or args.study, args.out, quick=args.quick)
     return 0
 
 
 def _cmd_demo(args):
-    from ..io.outdir import check_out_dir
-    from .reproduce import reproduce
-
-    check_out_dir(args.out)
-    _enable_cache()
-    reproduce("all", args.out, quick=args.quick)
-    return 0
+    return _cmd_reproduce(args, "all")
 
 
 if __name__ == "__main__":
