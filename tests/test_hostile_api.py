@@ -138,3 +138,21 @@ def test_a_run_too_long_to_hold_is_refused_before_anything_is_allocated(loop):
     dense = dataclasses.replace(scenario, duration=tick * rows, log_interval=tick)
     with pytest.raises(ParameterError, match=r"simulation\.log_interval = .* at most 1e\+08 values"):
         h2loop.simulate(system.plant, system.controllers, dense)
+
+
+def test_what_a_controller_reads_is_found_again_for_another_controller(loop):
+    """The names read are cached by the controllers' structure: a PI reading ``setpoint`` instead of
+    ``reference`` (a static field) is traced anew, so the same signals are now refused for ``reference``."""
+    import copy
+
+    system, scenario = loop
+    both = dataclasses.replace(scenario, signals=_signals(scenario, setpoint=1.0))
+    with pytest.raises(UnknownNameError, match="'setpoint'; valid: disturbance, reference"):
+        h2loop.simulate(system.plant, system.controllers, both)  # the default PI's reads are now cached
+    renamed = copy.copy(system.controllers[0])
+    object.__setattr__(renamed, "reference", "setpoint")  # a static field: the same PI reading another name
+    with pytest.raises(UnknownNameError, match="'reference'; valid: disturbance, setpoint"):
+        h2loop.simulate(system.plant, (renamed,), both)
+    tr = h2loop.simulate(system.plant, (renamed,), dataclasses.replace(both, signals=_signals(
+        scenario, drop=("reference",), setpoint=1.0)))
+    assert np.all(tr["setpoint [-]"] == 1.0)

@@ -10,6 +10,7 @@ records every name looked up.
 
 from __future__ import annotations
 
+import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -102,7 +103,7 @@ def check_signals(plan, scenario, plant, controllers):
     driven = set(plan.input_names) - set(writers)
     if all(name in driven for name in scenario.signals):
         return
-    read = signals_read(plant, controllers, scenario)
+    read = _signals_read_cached(plant, controllers, scenario)
     for name in scenario.signals:
         if name in driven or name in read:
             continue
@@ -111,6 +112,39 @@ def check_signals(plan, scenario, plant, controllers):
                               "writes that name and none reads it (remove the signal, or the controller)")
         raise UnknownNameError("signal of the scenario (no plant input has that name and no controller reads it)",
                                name, driven | read, listing=True)
+
+
+_READS: dict = {}
+"""What :func:`signals_read` found, by the structure it depends on (:func:`_structure`); tracing the
+controllers costs several times a small run's own time (a PI: 6 ms against 1.5 ms), a lookup nothing."""
+_READS_MAX = 256
+
+
+def _signals_read_cached(plant, controllers, scenario) -> frozenset:
+    key = _structure(plant, controllers, scenario)
+    if key is None:
+        return frozenset(signals_read(plant, controllers, scenario))
+    found = _READS.get(key)
+    if found is None:
+        if len(_READS) >= _READS_MAX:
+            _READS.clear()
+        found = _READS[key] = frozenset(signals_read(plant, controllers, scenario))
+    return found
+
+
+def _structure(plant, controllers, scenario):
+    """What the names a controller reads can depend on: its type and every field that is not an array (names,
+    sample times, options), the plant's measurement names and the scenario's signal names; ``None`` when a
+    field cannot be hashed (then nothing is cached)."""
+    static = eqx.filter(tuple(controllers), lambda leaf: not eqx.is_array(leaf))
+    leaves, treedef = jax.tree_util.tree_flatten(static)
+    key = (treedef, tuple(leaves), tuple(v.name for v in (*plant.states, *plant.outputs)),
+           tuple(scenario.signals))
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
 
 
 class _RecordingBus(dict):
