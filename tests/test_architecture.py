@@ -121,3 +121,40 @@ def test_checker_sees_the_root_and_packages_imported_from_it():
     finally:
         fake.unlink()
     assert found == {ROOT, "plot", "run"}
+
+
+PYPLOT_PENDING = ("fitting/figure.py", "studies/hybrid_bicycle_report.py")
+"""Files that still draw through pyplot (which selects a process-wide backend, ``matplotlib.use("Agg")``) instead
+of :mod:`h2loop.plot.figure`: empty this as they move over."""
+
+
+def _uses_pyplot(path: Path) -> bool:
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import) and any(a.name.startswith("matplotlib.pyplot") for a in node.names):
+            return True
+        if isinstance(node, ast.ImportFrom) and (node.module == "matplotlib.pyplot" or node.module == "matplotlib"
+                                                 and any(a.name == "pyplot" for a in node.names)):
+            return True
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "use" and \
+                isinstance(node.func.value, ast.Name) and node.func.value.id == "matplotlib":
+            return True
+    return False
+
+
+def test_figures_are_made_by_plot_figure_not_pyplot():
+    """h2loop never selects the user's matplotlib backend: figures come from plot.figure (outside pyplot)."""
+    using = {str(p.relative_to(SRC)) for p in SRC.rglob("*.py") if _uses_pyplot(p)}
+    assert using <= set(PYPLOT_PENDING), f"pyplot or matplotlib.use in {sorted(using - set(PYPLOT_PENDING))}: " \
+        "draw on h2loop.plot.figure.figure() and save with h2loop.plot.figure.save()"
+    for rel in PYPLOT_PENDING:
+        assert (SRC / rel).is_file(), f"{rel} no longer exists: drop it from PYPLOT_PENDING"
+
+
+def test_the_pyplot_check_sees_each_form(tmp_path):
+    for text in ("import matplotlib.pyplot as plt\n", "from matplotlib import pyplot\n",
+                 "from matplotlib.pyplot import subplots\n", "import matplotlib\nmatplotlib.use('Agg')\n"):
+        probe = tmp_path / "probe.py"
+        probe.write_text(text)
+        assert _uses_pyplot(probe), text
+    probe.write_text("from matplotlib.figure import Figure\n")
+    assert not _uses_pyplot(probe)
