@@ -10,8 +10,9 @@ from h2loop.core.declare import make
 from h2loop.core.signal import Constant
 from h2loop.models.battery import Battery, pack_values
 from h2loop.models.dc_bus import DcBus, bus_voltage
+from h2loop.models.hybrid import hybrid_bicycle
 
-PS = params.load("hybrid_bicycle")
+PS = params.load("hung2020_hybrid")
 
 
 def _linear_cell(**kw):
@@ -19,9 +20,12 @@ def _linear_cell(**kw):
     p = {"series": 10.0, "parallel": 2.0, "capacity": 5.0, "reference_capacity": 5.0, "r0_factor": 1.0,
          "r1_factor": 1.0, "c1_factor": 1.0, "coulombic_efficiency": 0.98, "temperature": 293.15,
          "soc_breakpoints": [0.0, 1.0], "temperature_breakpoints": [293.15], "ocv_table": [[3.4], [4.2]],
-         "r0_table": [[0.01], [0.01]], "r1_table": [[0.004], [0.004]], "c1_table": [[2500.0], [2500.0]]}
+         "r0_table": [[0.01], [0.01]], "r1_table": [[0.004], [0.004]], "c1_table": [[2500.0], [2500.0]],
+         "ambient_temperature": 298.15, "heat_capacity": 15.0, "conductance": 2.0, "max_discharge_rate": 5.0,
+         "max_charge_rate": 1.0, "max_cell_voltage": 4.2, "min_cell_voltage": 3.0, "soc_min": 0.3, "soc_max": 0.9}
+    thermal = kw.pop("thermal", False)
     p.update(kw)
-    return Battery(p, initial_soc=0.6)
+    return Battery(p, initial_soc=0.6, thermal=thermal)
 
 
 @pytest.mark.parametrize("current", [12.0, -7.0])
@@ -96,3 +100,63 @@ def test_bad_tables_and_factors_name_the_key():
         _linear_cell(r0_table=[[0.01], [-0.01]])
     with pytest.raises(ParameterError, match="plant.battery.soc_breakpoints"):
         _linear_cell(soc_breakpoints=[1.0, 0.0])
+
+
+def test_thermal_state_matches_the_analytic_solution_at_constant_current():
+    """Oracle: closed form of C_th dΘ/dt = R0 I² + V_1²/R1 − G Θ (Θ = T_b − T_amb, Θ(0) = 0) with constant tables
+    and V_1 = I R1 (1 − e^(−t/τ)): the forcing a + b (1 − 2 e^(−t/τ) + e^(−2t/τ)), a = R0 I², b = R1 I², gives
+    Θ = (a + b)/G (1 − e^(−κt)) − 2b/(C(κ − 1/τ)) (e^(−t/τ) − e^(−κt)) + b/(C(κ − 2/τ)) (e^(−2t/τ) − e^(−κt)),
+    κ = G/C, C = c_Q N_s N_p Q_c (hybrid.md §2)."""
+    current = 40.0
+    b = _linear_cell(thermal=True)
+    assert [v.name for v in b.states][-1] == "temperature"
+    ns, n_p = 10.0, 2.0
+    r0, r1, c1 = ns / n_p * 0.01, ns / n_p * 0.004, n_p / ns * 2500.0
+    tau, cap, g = r1 * c1, 15.0 * ns * n_p * 5.0, 2.0
+    kappa = g / cap
+    scen = Scenario(600.0, {"current": Constant(current)}, solver=SolverOptions("rk4", 0.01), tick=0.1)
+    tr = sim.simulate(b, None, scen)
+    t = tr["time [s]"]
+    a, bb = r0 * current ** 2, r1 * current ** 2
+    theta = ((a + bb) / g * (1 - np.exp(-kappa * t))
+             - 2 * bb / (cap * (kappa - 1 / tau)) * (np.exp(-t / tau) - np.exp(-kappa * t))
+             + bb / (cap * (kappa - 2 / tau)) * (np.exp(-2 * t / tau) - np.exp(-kappa * t)))
+    np.testing.assert_allclose(tr["temperature [K]"] - 298.15, theta, rtol=1e-9, atol=1e-12)
+    assert theta[-1] > 1.0  # the pack warmed by more than a kelvin: the test can see the heat
+
+
+def test_thermal_energy_balance_with_temperature_dependent_resistances():
+    """Oracle: conservation of energy of the lumped pack with R0(T), R1(T) (two temperature columns, constant
+    C1, constant current): E_bl − ½ C1 V_1(t_f)² = ∫ (R0 I² + V_1²/R1) dt = C_th (T_f − T_0) + G ∫ (T_b − T_amb) dt
+    (since ∫ V_1 I dt = ½ C1 V_1² + ∫ V_1²/R1 dt); the integral of the logged temperature by the trapezoid rule.
+    The resistances are then the tables' at the logged temperature (linear between columns, constant outside)."""
+    tabs = {"temperature_breakpoints": [278.15, 313.15], "r0_table": [[0.02, 0.01], [0.02, 0.01]],
+            "r1_table": [[0.008, 0.002], [0.008, 0.002]], "c1_table": [[2500.0, 2500.0], [2500.0, 2500.0]],
+            "ocv_table": [[3.4, 3.4], [4.2, 4.2]], "ambient_temperature": 283.15, "heat_capacity": 5.0}
+    b = _linear_cell(thermal=True, **tabs)
+    scen = Scenario(900.0, {"current": Constant(30.0)}, solver=SolverOptions("rk4", 0.01), tick=0.1)
+    tr = sim.simulate(b, None, scen)
+    t, temp = tr["time [s]"], tr["temperature [K]"]
+    cap, g, c1 = 5.0 * 10 * 2 * 5.0, 2.0, 2.0 / 10 * 2500.0
+    heat_in = tr["loss energy [J]"][-1] - 0.5 * c1 * tr["RC voltage [V]"][-1] ** 2
+    heat_out = cap * (temp[-1] - temp[0]) + g * np.trapezoid(temp - 283.15, t)
+    assert temp[-1] - temp[0] > 5.0
+    assert heat_out == pytest.approx(heat_in, rel=1e-6)
+    frac = np.clip((temp - 278.15) / 35.0, 0.0, 1.0)
+    np.testing.assert_allclose(tr["series resistance [Ohm]"], 5.0 * (0.02 + frac * (0.01 - 0.02)), rtol=1e-12)
+    cold = pack_values(0.5, make(Battery, PS, "plant.battery").params, np, temp=263.15)
+    assert cold["ocv"] == pytest.approx(10 * 3.7066, rel=1e-12)  # constant below 278.15 K
+
+
+def test_hybrid_bicycle_thermal_key_adds_the_temperature_state():
+    """Oracle: hybrid.md §2/§10: ``plant.battery.thermal`` adds ``battery temperature [K]`` (starting at the
+    ambient), and only then."""
+    iso = hybrid_bicycle(PS)
+    warm = hybrid_bicycle(PS.with_overrides({"plant.battery.thermal": True,
+                                            "plant.battery.ambient_temperature": 300.0}))
+    assert "battery temperature" not in [v.name for v in iso.states]
+    names = [v.name for v in warm.states]
+    assert len(names) == len(iso.states) + 1 and set(names) - {v.name for v in iso.states} == {"battery temperature"}
+    x0 = warm.initial_state(warm.params)
+    assert len(x0) == len(iso.initial_state(iso.params)) + 1
+    assert float(x0[names.index("battery temperature")]) == 300.0

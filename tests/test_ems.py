@@ -11,7 +11,7 @@ from h2loop.controllers.ems import stack_power_fn
 from h2loop.models.battery import pack_values
 from h2loop.models.dc_bus import bus_voltage
 
-PS = params.load("hybrid_bicycle")
+PS = params.load("hung2020_hybrid")
 
 
 def _ems(kind, **over):

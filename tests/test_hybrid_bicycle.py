@@ -12,9 +12,9 @@ from h2loop.core.signal import Constant, Steps
 from h2loop.io.route_file import read_route, reference_route
 from h2loop.models import LinearPlant
 from h2loop.systems import hybrid_bicycle as hy
-from h2loop.systems.hybrid_metrics import _rating
+from h2loop.systems.hybrid_metrics import Rating, _rating, metrics, rated_current
 
-PS = params.load("hybrid_bicycle")
+PS = params.load("hung2020_hybrid")
 COLUMNS = ("time [s]", "distance [m]", "speed [m/s]", "grade [-]", "battery SOC [-]", "battery current [A]",
            "battery power [W]", "bus voltage [V]", "stack power [W]", "motor power [W]", "stack energy [J]",
            "battery energy [J]", "hydrogen used [mol]")
@@ -110,11 +110,69 @@ def test_rating_metrics_by_hand():
             "armature current [A]": np.array([13.713, 0.0, 0.0, 0.0, 0.0]),
             "converter ratio [-]": np.array([0.0, 0.5, 0.5, 0.0, 0.0]),
             "speed [m/s]": np.array([1.0, 2.0, 3.0, 4.0, 5.0])}
-    out = _rating(cols, 0.01)
+    out = _rating(cols, 0.01, Rating(), 13.713)
     assert out["time above rating [s]"] == pytest.approx(0.03)
     assert out["P_30 whole-run mean"] and out["P_30 [W]"] == pytest.approx(np.mean(cols["motor shaft power [W]"]))
     assert out["winding heating proxy max [-]"] == pytest.approx(1 - np.exp(-0.01 / 900.0), rel=1e-12)
     assert out["max assisted speed [m/s]"] == 3.0
+
+
+def test_rating_keys_window_and_rated_current():
+    """Oracle: hybrid.md §6.6/§12.6 by hand. I_r = (250 W/ω + B_1 ω)/K_b at ω = (25/3.6)/0.34 rad/s is 13.713 A
+    (printed); a window of 3 samples over 5 gives the largest 3-sample mean (not flagged), one of 5 samples the
+    whole-run mean (flagged); the rated power and time constant are the ``analysis.*`` keys of the set."""
+    plant = hy.build(PS).plant
+    assert rated_current(250.0, plant.params) == pytest.approx(13.713, abs=5e-4)
+    rating = Rating.of(PS)
+    assert rating == Rating(250.0, 1800.0, 900.0)
+    p_sh = np.array([100.0, 260.0, 300.0, 251.0, 10.0])
+    cols = {"motor shaft power [W]": p_sh, "armature current [A]": np.full(5, 2.0),
+            "converter ratio [-]": np.zeros(5), "speed [m/s]": np.ones(5)}
+    short = _rating(cols, 0.01, Rating(255.0, 0.03, 0.02), 4.0)
+    assert short["time above rating [s]"] == pytest.approx(0.02) and not short["P_30 whole-run mean"]
+    assert short["P_30 [W]"] == pytest.approx((260.0 + 300.0 + 251.0) / 3, rel=1e-12)
+    a = np.exp(-0.01 / 0.02)
+    theta = [0.0]
+    for _ in range(4):
+        theta.append(theta[-1] * a + (1 - a) * 0.25)
+    assert short["winding heating proxy max [-]"] == pytest.approx(max(theta), rel=1e-12)
+    assert _rating(cols, 0.01, Rating(255.0, 0.05, 0.02), 4.0)["P_30 whole-run mean"]
+
+
+def test_flags_read_each_designs_limits():
+    """Oracle: hybrid.md §12.7: C-rate, cell-voltage and soft-SOC flags against the design's own limits (the
+    battery carries them), ``battery limit`` only for SOC outside [0, 1]; the isothermal run's highest battery
+    temperature is ``plant.battery.temperature``."""
+    plant = hy.build(PS).plant
+    n = 11
+    cols = {"time [s]": np.arange(n) * 0.01, "distance [m]": np.linspace(0, 10, n), "speed [m/s]": np.ones(n),
+            "battery SOC [-]": np.linspace(0.7, 0.25, n), "battery current [A]": np.full(n, 45.0),
+            "bus voltage [V]": np.full(n, 31.0), "stack power command [W]": np.zeros(n),
+            "thermostat mode [-]": np.zeros(n), "motor shaft power [W]": np.zeros(n),
+            "armature current [A]": np.zeros(n), "converter ratio [-]": np.zeros(n)}
+    for k in ("hydrogen used [mol]", "stack energy [J]", "battery chemical energy [J]", "battery loss energy [J]",
+              "motor energy [J]", "battery throughput [A h]"):
+        cols[k] = np.zeros(n)
+    out = metrics(cols, plant.params, 100.0, p_initial=0.0)
+    assert out["c_rate_limit_exceeded"] and not out["cell_voltage_window_left"] and out["soc_soft_window_left"]
+    assert not out["battery limit"] and out["max battery temperature [K]"] == 293.15
+    loose = hy.build(PS.with_overrides({"plant.battery.max_discharge_rate": 6.0, "controller.ems.soc_min": 0.2,
+                                        "plant.battery.min_cell_voltage": 3.2})).plant
+    out = metrics(cols, loose.params, 100.0, p_initial=0.0)
+    assert not out["c_rate_limit_exceeded"] and out["cell_voltage_window_left"] and not out["soc_soft_window_left"]
+
+
+def test_thermal_run_closes_the_energy_balance_and_warms():
+    """Oracle: the energy closure of hybrid.md §7 holds with the thermal state (≤ 1e-9, RK4); the pack, heated by
+    its losses from T_amb, is warmer at the end and the metric is the column's maximum."""
+    s = systems.build(PS.with_overrides({"plant.stack.cells": 20.0, "plant.battery.thermal": True,
+                                         "plant.battery.heat_capacity": 1.0}))
+    tr = s.postprocess(sim.simulate(s.plant, s.controllers, Scenario(4.0, {}, solver=SolverOptions("rk4", 1e-3))))
+    temp = tr["battery temperature [K]"]
+    summ = s.summarize(tr)
+    assert temp[0] == 293.15 and temp[-1] > 293.15 + 1e-3
+    assert summ["energy balance residual [-]"] <= 1e-9
+    assert summ["max battery temperature [K]"] == float(temp.max())
 
 
 def test_finish_tick_cuts_the_summary():
@@ -132,7 +190,7 @@ def test_sweep_metrics_equal_single_runs(tmp_path):
     from h2loop.sweep.dataset import load_results
 
     scen = tmp_path / "s.toml"
-    scen.write_text('params = "hybrid_bicycle"\n[simulation]\nduration = 3.0\nsolver = "rk4"\nstep = 0.001\n')
+    scen.write_text('params = "hung2020_hybrid"\n[simulation]\nduration = 3.0\nsolver = "rk4"\nstep = 0.001\n')
     sweep = tmp_path / "w.toml"
     sweep.write_text('scenario = "s.toml"\nchunk_size = 2\n[vary."plant.stack.cells"]\nvalues = [20.0, 40.0]\n'
                      '[vary."plant.battery.capacity"]\nvalues = [4.0, 16.0]\n')

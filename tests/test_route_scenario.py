@@ -200,7 +200,7 @@ def test_sweep_rides_the_scenarios_route_file(tmp_path):
     (tmp_path / "scen").mkdir()
     (tmp_path / "scen" / "ramp.csv").write_text("distance [m],elevation [m]\n0,0\n10,0\n20,0.4\n")
     scen = tmp_path / "scen" / "s.toml"
-    scen.write_text('params = "hybrid_bicycle"\n[signals.grade]\nkind = "route"\nfile = "ramp.csv"\n'
+    scen.write_text('params = "hung2020_hybrid"\n[signals.grade]\nkind = "route"\nfile = "ramp.csv"\n'
                     '[simulation]\nduration = 10.0\nsolver = "rk4"\nstep = 0.001\n')
     sweep = tmp_path / "w.toml"
     sweep.write_text('scenario = "scen/s.toml"\nchunk_size = 2\n[vary."plant.stack.cells"]\nvalues = [20.0, 40.0]\n')
@@ -270,7 +270,7 @@ def test_route_wind_by_distance_in_the_drag(tmp_path):
     holding x_n: rows 0 / 40 / 80 m with wind 0 / 3 / -2 m/s (and -2 past L = 120 m)."""
     from h2loop import params
 
-    ps = params.load("hybrid_bicycle")
+    ps = params.load("hung2020_hybrid")
     (tmp_path / "w.csv").write_text("distance [m],elevation [m],wind [m/s]\n0,0,0\n40,0,3\n80,0,-2\n120,0,-2\n")
     tr = run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "w.csv"\n'),
                                 {"simulation.duration": 25.0}))[1]
@@ -281,3 +281,52 @@ def test_route_wind_by_distance_in_the_drag(tmp_path):
     f_w = 0.5 * ps["plant.air.density"] * ps["plant.bike.drag_area"] * rel * np.abs(rel)
     np.testing.assert_allclose(tr["wind force [N]"], f_w, rtol=1e-12, atol=1e-12)
     assert {0, 1, 2, 3} <= set(seg.tolist())
+
+
+WIND = ('[signals."wind speed"]\nkind = "distance_steps"\ndistances = [0.0, 100.0, 500.0]\n'
+        "values = [1.5, -2.0]\n")
+
+
+def test_wind_by_distance_steps_merges_into_the_route(tmp_path):
+    """Oracle: the same route written out by hand. Head wind 1.5 m/s on [0, 100), -2 m/s from 100 m (rows 0, 100,
+    500) on the built-in R1 rides bit for bit as a route file with rows 0, 100, 320, 500, 730, 1140, R1's
+    elevations and a wind column 1.5, -2, -2, -2, -2, -2 (merged rows keep R1's grades; the last value past its
+    rows, hybrid.md §6.1); a route file's own wind column and a wind signal together are refused."""
+    steps = tmp_path / "steps.toml"
+    steps.write_text(BUILTIN + "\n" + WIND)
+    (tmp_path / "merged.csv").write_text("distance [m],elevation [m],wind [m/s]\n0,0,1.5\n100,0,-2\n320,0,-2\n"
+                                         "500,3.06,-2\n730,6.97,-2\n1140,17.63,-2\n")
+    a = run_spec(load_scenario(steps, {"simulation.duration": 30.0}))
+    b = run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "merged.csv"\n'),
+                               {"simulation.duration": 30.0}))
+    x, w = a[1]["distance [m]"], a[1]["wind speed [m/s]"]
+    np.testing.assert_array_equal(w, np.where(x >= 100.0 - 1e-7, -2.0, 1.5))
+    assert x[-1] > 100.0
+    for k in ("distance [m]", "speed [m/s]", "wind speed [m/s]", "grade [-]", "battery SOC [-]"):
+        np.testing.assert_allclose(a[1][k], b[1][k], rtol=1e-12, atol=1e-12, err_msg=k)
+    with pytest.raises(ScenarioError, match="already gives a wind"):
+        (tmp_path / "w.csv").write_text("distance [m],elevation [m],wind [m/s]\n0,0,0\n40,0,3\n")
+        run_spec(load_scenario(_scenario(tmp_path, 'kind = "route"\nfile = "w.csv"\n' + WIND, name="both.toml")))
+
+
+def test_wind_by_distance_equals_time_steps_at_constant_speed(tmp_path):
+    """Oracle: at constant speed v the distance-indexed wind w(x) equals the time steps with switch times x_i / v
+    (hybrid.md §6.1: the time rule of core/signal.py applied to distance). The route schedule is the one the
+    scenario builds (parsed, merged into R1's rows), driven by a plant whose distance is v t."""
+    from h2loop import sim
+    from h2loop.core import Scenario, SolverOptions
+    from h2loop.core.signal import Constant, Steps
+    from h2loop.models import LinearPlant
+
+    steps = tmp_path / "steps.toml"
+    steps.write_text(BUILTIN + "\n" + WIND)
+    route = load_scenario(steps).system().controllers[0]
+    assert route.length == R1.length
+    v = 4.0
+    plant = LinearPlant([[0.0]], [[1.0]], states=[("distance", "m")], inputs=[("speed", "m/s")])
+    scen = Scenario(400.0, {"speed": Constant(v), "time wind": Steps([0.0, 100.0 / v], [1.5, -2.0])},
+                    solver=SolverOptions("rk4", 0.5))
+    tr = sim.simulate(plant, type(route)(route.params["distances"], route.params["grade"][:-1], sample_time=0.5,
+                                         wind=route.params["wind_speed"]), scen)
+    np.testing.assert_array_equal(tr["wind speed [m/s]"], tr["time wind [-]"])
+    assert set(tr["wind speed [m/s]"].tolist()) == {1.5, -2.0} and tr["time [s]"][-1] * v > R1.length

@@ -11,9 +11,10 @@ Scenario forms (``grade``: they replace the built-in route ``controller.route``)
     distances = [0.0, 320.0, 730.0, 1140.0]   # K + 1 row distances [m] from 0, strictly increasing; the last
     values = [0.0, 0.017, 0.026]              # is the route length L. K grades, value i on [x_i, x_{i+1})
 
-Past the last row the grade is 0 (§6.1). ``[signals."speed reference"]`` may be ``distance_steps`` too
-(value i on [x_i, x_{i+1}), the last value past its last row), on the built-in route or a user's: the route's
-rows and the speed's rows below L are merged (:func:`with_speed`), so the grades are unchanged. A route file's
+Past the last row the grade is 0 (§6.1). ``[signals."speed reference"]`` and ``[signals."wind speed"]`` (the
+head wind w(x) [m/s], added to ``plant.air.wind_speed`` in the drag) may be ``distance_steps`` too (value i on
+[x_i, x_{i+1}), the last value past its last row), on the built-in route or a user's: the route's rows and the
+signal's rows below L are merged (:func:`with_speed`, :func:`with_wind`), so the grades are unchanged. A route file's
 optional ``speed reference [m/s]`` column becomes the speed reference by distance (row i on [x_i, x_{i+1}),
 the last row's value past L; giving both is refused), its ``wind [m/s]`` column the head wind w(x) (the same
 way), added to ``plant.air.wind_speed`` in the drag. ``controller.route_laps`` applies to a user route as to a
@@ -32,10 +33,10 @@ import numpy as np
 from ..core.errors import ParameterError, ScenarioError
 from .route_file import Route, read_route
 
-__all__ = ["DistanceSignal", "route_signal", "with_speed", "KINDS", "SIGNALS"]
+__all__ = ["DistanceSignal", "route_signal", "with_speed", "with_wind", "KINDS", "SIGNALS"]
 
 KINDS = ("route", "distance_steps")
-SIGNALS = ("grade", "speed reference")
+SIGNALS = ("grade", "speed reference", "wind speed")
 """The signals a scenario may give by distance."""
 _FIELDS = {"route": ("kind", "file"), "distance_steps": ("kind", "distances", "values")}
 
@@ -118,6 +119,15 @@ def route_signal(name: str, body: dict, base: Path | None) -> DistanceSignal:
     return _from_file(name, body, base) if kind == "route" else _from_steps(name, body)
 
 
+def _merged(x, signal: DistanceSignal):
+    """Rows ``x`` and ``signal``'s rows below L = ``x[-1]``, the route segment of each, and ``signal``'s value at
+    each (value i on [x_i, x_{i+1}), the last value past its rows)."""
+    xs, vs = signal.distances, signal.values
+    rows = np.union1d(x, xs[xs < x[-1]])
+    seg = np.searchsorted(x, rows, side="right") - 1
+    return rows, seg, vs[np.minimum(np.searchsorted(xs, rows, side="right") - 1, vs.size - 1)]
+
+
 def with_speed(x, grade, v_rows, w_rows, speed: DistanceSignal):
     """The route ``(x, grade, -, wind)`` with the speed reference ``speed`` by distance: ``(x', grade', v', w')``.
 
@@ -127,8 +137,15 @@ def with_speed(x, grade, v_rows, w_rows, speed: DistanceSignal):
     if v_rows is not None:
         raise ScenarioError(f"signals.{speed.name}: the route file already gives a speed reference column; "
                             "give one of the two")
-    xs, vs = speed.distances, speed.values
-    rows = np.union1d(x, xs[xs < x[-1]])
-    seg = np.searchsorted(x, rows, side="right") - 1
-    v_idx = np.minimum(np.searchsorted(xs, rows, side="right") - 1, vs.size - 1)
-    return rows, np.asarray(grade)[seg[:-1]], vs[v_idx], None if w_rows is None else np.asarray(w_rows)[seg]
+    rows, seg, v = _merged(x, speed)
+    return rows, np.asarray(grade)[seg[:-1]], v, None if w_rows is None else np.asarray(w_rows)[seg]
+
+
+def with_wind(x, grade, v_rows, w_rows, wind: DistanceSignal):
+    """The route ``(x, grade, speed, -)`` with the head wind ``wind`` by distance: ``(x', grade', v', w')``, rows
+    merged as in :func:`with_speed` (grade and speed reference of the route segment, wind of the wind segment)."""
+    if w_rows is not None:
+        raise ScenarioError(f"signals.{wind.name}: the route file already gives a wind [m/s] column; give one of "
+                            "the two")
+    rows, seg, w = _merged(x, wind)
+    return rows, np.asarray(grade)[seg[:-1]], None if v_rows is None else np.asarray(v_rows)[seg], w

@@ -59,7 +59,7 @@ def run_spec(spec: ScenarioSpec):
 
 
 _BY_DISTANCE = {"grade": 'give it by distance, kind = "route" or "distance_steps"',
-                "wind speed": "give it in the route file's wind [m/s] column"}
+                "wind speed": 'give it by distance, kind = "distance_steps", or in the route file\'s wind [m/s] column'}
 
 
 def _check_signals(system, scenario: Scenario, given=()):

@@ -82,10 +82,16 @@ evaluated on the logged samples afterwards (:func:`h2loop.sim.output_columns`)."
 
 
 def hybrid_bicycle(values, logged=LOGGED, initial_soc: float = 0.7) -> Composite:
-    """The connected hybrid bicycle from a parameter set (or mapping) with the keys of ``hybrid_bicycle``."""
+    """The connected hybrid bicycle from a parameter set (or mapping) with the keys of ``hung2020_hybrid``.
+
+    ``plant.battery.thermal`` (structural) adds the battery's temperature state, public name ``battery
+    temperature`` (trajectory column ``battery temperature [K]``).
+    """
     parts = {name: make(cls, values, prefix) for name, (cls, prefix) in COMPONENTS.items()
              if name not in ("battery", "bike")}
     parts["bike"] = make(Bicycle, values, "plant", wind_input=True)
-    parts["battery"] = make(Battery, values, "plant.battery", initial_soc=initial_soc)
+    thermal = bool(values["plant.battery.thermal"])
+    parts["battery"] = make(Battery, values, "plant.battery", initial_soc=initial_soc, thermal=thermal)
     parts = {name: parts[name] for name in COMPONENTS}
-    return connect(parts, CONNECTIONS, names=NAMES, logged=logged)
+    names = dict(NAMES, **{"battery.temperature": "battery temperature"}) if thermal else NAMES
+    return connect(parts, CONNECTIONS, names=names, logged=logged)

@@ -56,7 +56,7 @@ KEEP = ["hydrogen [g/km]", "SOC-corrected hydrogen [g/km]", "SOC change [-]", "c
 def _scenario_text(route: str) -> str:
     name, laps, t_max = ROUTES[route]
     return (f'# Written by h2loop study hybrid_bicycle: route {route} ({name}, {laps} lap(s)), hybrid.md §8.\n'
-            f'params = "hybrid_bicycle"\ndescription = "hybrid bicycle on route {route}"\n\n'
+            f'params = "hung2020_hybrid"\ndescription = "hybrid bicycle on route {route}"\n\n'
             f'[controller]\nroute = "{name}"\nroute_laps = {float(laps)}\nspeed_reference = {SPEED}\n\n'
             f'[simulation]\nduration = {t_max}\nsolver = "rk4"\nstep = 0.001\n')
 
@@ -107,7 +107,7 @@ def baseline(cells, route: str = "R1") -> dict:
     Returns per cell count: ``hydrogen [g/km]`` up to the finish tick (first ``x_n ≥ L``), ``min speed after
     200 m [m/s]``, ``ride feasible`` (``≥ 0.97 v_ref``, finished) and ``finish time [s]``.
     """
-    hyb = registry.load("hybrid_bicycle")
+    hyb = registry.load("hung2020_hybrid")
     name, laps, t_max = ROUTES[route]
     ps = registry.load("hung2020").with_overrides({
         "controller.speed_control": True, "controller.speed_reference": SPEED,

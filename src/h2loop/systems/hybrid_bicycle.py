@@ -1,4 +1,4 @@
-"""The fuel-cell + battery hybrid bicycle of parameter set ``hybrid_bicycle`` (reference spec hybrid.md).
+"""The fuel-cell + battery hybrid bicycle of parameter set ``hung2020_hybrid`` (reference spec hybrid.md).
 
 ``build(params)`` connects the seven components of :mod:`h2loop.models.hybrid` and three controllers, stepped
 in this order every tick (hybrid.md §1): the route (:class:`~h2loop.controllers.route.RouteSchedule`, grade at
@@ -35,13 +35,13 @@ from ..models.hybrid import COMPONENTS, hybrid_bicycle
 from ..models.stack import STACK_PARAMETERS
 from ..sim.outputs import output_columns
 from .base import System
-from .hybrid_metrics import metrics
+from .hybrid_metrics import Rating, metrics
 
 __all__ = ["build", "binding", "strategy", "with_outputs", "finish", "summarize", "OVERVIEW", "FIS_FILE"]
 
-DISTANCE_SIGNALS = ("grade", "speed reference")
+DISTANCE_SIGNALS = ("grade", "speed reference", "wind speed")
 """Signals a scenario may give by distance (a user's route replacing ``controller.route``; the speed reference
-along the route)."""
+and the head wind along the route)."""
 
 OVERVIEW = ("speed [m/s]", "distance [m]", "grade [-]", "battery SOC [-]", "bus voltage [V]", "stack power [W]",
             "battery power [W]", "motor power [W]", "hydrogen used [mol]")
@@ -74,25 +74,36 @@ def binding() -> Binding:
                                (3, (), "controller", PasBus.parameters)])
 
 
-def build(params, distance_signals=None) -> System:
-    """The hybrid bicycle on the route ``controller.route`` (``controller.route_laps`` times), or on the user's
-    route of a scenario's ``grade`` signal by distance (``distance_signals["grade"]``, io/route_signal.py)."""
-    plant = hybrid_bicycle(params)
+def _route(params, distance_signals, ts: float) -> RouteSchedule:
+    """The route schedule: ``controller.route`` (``controller.route_laps`` times) or the user's ``grade`` by
+    distance, with the ``speed reference`` and ``wind speed`` by distance merged into its rows."""
     laps = int(params["controller.route_laps"])
-    user = (distance_signals or {}).get("grade")
+    signals = distance_signals or {}
+    user = signals.get("grade")
     if user is None:
         route = reference_route(params["controller.route"], laps)
         x, grade, v_ref, wind = route.distance, route.grade, None, None
     else:
         x, grade, v_ref, wind = user.arrays(laps)
-    speed = (distance_signals or {}).get("speed reference")
-    if speed is not None:
+    if signals.get("speed reference") is not None:
         from ..io.route_signal import with_speed
 
-        x, grade, v_ref, wind = with_speed(x, grade, v_ref, wind, speed)
+        x, grade, v_ref, wind = with_speed(x, grade, v_ref, wind, signals["speed reference"])
+    if signals.get("wind speed") is not None:
+        from ..io.route_signal import with_wind
+
+        x, grade, v_ref, wind = with_wind(x, grade, v_ref, wind, signals["wind speed"])
+    wind = np.zeros(np.shape(x)) if wind is None else wind  # the plant's wind speed input: 0 unless given
+    return RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts, wind=wind)
+
+
+def build(params, distance_signals=None) -> System:
+    """The hybrid bicycle on the route ``controller.route`` (``controller.route_laps`` times), or on the user's
+    route of a scenario's ``grade`` signal by distance (``distance_signals["grade"]``, io/route_signal.py); a
+    ``speed reference`` or ``wind speed`` by distance is merged into the route's rows."""
+    plant = hybrid_bicycle(params)
     ts = float(params["controller.sample_time"])
-    wind = np.zeros(np.shape(x)) if wind is None else wind  # the plant's wind speed input: 0 unless the route's
-    rs = RouteSchedule(x, grade, speed_reference=v_ref, sample_time=ts, wind=wind)
+    rs = _route(params, distance_signals, ts)
     ems_params = bind(EMS_PARAMETERS, params, "controller")
     ems_params["stack"] = dict(plant.components["stack"].params)
     ems = EnergyManager(ems_params, strategy(params["controller.ems.kind"], params), pem_stack.cell_voltage_rhs,
@@ -101,7 +112,7 @@ def build(params, distance_signals=None) -> System:
     length = rs.length
 
     options = {"ts": ts, "te": ems.sample_time, "ramp_limit": float(params["controller.ems.ramp_up"]),
-               "v_ref": float(params["controller.speed_reference"])}
+               "v_ref": float(params["controller.speed_reference"]), "rating": Rating.of(params)}
 
     def summary(traj, plant_params=None):
         return summarize(traj, plant.params if plant_params is None else plant_params, length, **options)
