@@ -215,3 +215,60 @@ def test_a_full_disk_mid_sweep_keeps_whole_parts_and_a_rerun_finishes(tmp_path, 
     assert "2 already done, 2 computed" in capsys.readouterr().out
     df = read_results(out)
     assert set(df["key"]) == _keys_of(p) and df["key"].is_unique
+
+
+def test_an_edited_table_file_is_refused(tmp_path, capsys):
+    """Oracle: the one-sweep-per-folder contract extended to the files a scenario reads: the scenario text is
+    unchanged, only the CSV its reference signal reads is edited, and the reused folder refuses; the file
+    restored byte for byte, the folder is the sweep's again (nothing recomputed)."""
+    table = tmp_path / "ref.csv"
+    table.write_text("time [s],reference [-]\n0,0\n1,1\n40,1\n")
+    scen = tmp_path / "scen.toml"
+    text = (ROOT / "scenarios" / "first_order_pi.toml").read_text()
+    head, _, rest = text.partition("[signals.reference]")
+    scen.write_text(head + '[signals.reference]\nkind = "table"\nfile = "ref.csv"\ncolumn = "reference [-]"\n\n'
+                    + rest[rest.index("[signals.disturbance]"):])
+    p = _sweep(tmp_path, KP, scenario=scen)
+    out = tmp_path / "o"
+    assert main(["sweep", str(p), "--out", str(out), "--no-progress"]) == 0
+    original = table.read_bytes()
+    table.write_text("time [s],reference [-]\n0,0\n1,1.5\n40,1.5\n")
+    _one_line(capsys, main(["sweep", str(p), "--out", str(out), "--no-progress"]),
+              "its scenario or the overrides changed")
+    table.write_bytes(original)
+    capsys.readouterr()
+    assert main(["sweep", str(p), "--out", str(out), "--no-progress"]) == 0
+    assert "4 already done, 0 computed" in capsys.readouterr().out
+
+
+def test_an_edited_route_file_changes_the_fingerprint_and_the_folder_refuses(tmp_path):
+    """Oracle: the fingerprint hashes the route file's bytes (hybrid bicycle on a user route): the same bytes
+    (rewritten, new mtime) keep it, one changed elevation changes it, and a folder claimed by the first refuses
+    the second (sweep.folder.claim, the check every ``h2loop sweep`` makes before running anything); a scenario
+    that reads no file keeps the fingerprint of the scenario's contents alone."""
+    import hashlib
+
+    from h2loop.core import H2loopError
+    from h2loop.sweep.folder import claim
+    from h2loop.sweep.spec import flatten
+
+    route = tmp_path / "ride.csv"
+    route.write_text("distance [m],elevation [m]\n0,0\n100,1\n200,1\n")
+    scen = tmp_path / "ride.toml"
+    scen.write_text('params = "hung2020_hybrid"\n[signals.grade]\nkind = "route"\nfile = "ride.csv"\n'
+                    '[simulation]\nduration = 1.0\nsolver = "rk4"\nstep = 0.001\n')
+    p = _sweep(tmp_path, '[vary."plant.stack.cells"]\nvalues = [20.0, 30.0]\n', scenario=scen)
+    a = load_sweep(p)
+    route.write_text("distance [m],elevation [m]\n0,0\n100,1\n200,1\n")
+    assert load_sweep(p).fingerprint == a.fingerprint
+    out = tmp_path / "o"
+    with claim(out, a, _keys_of(p), 2):
+        pass
+    route.write_text("distance [m],elevation [m]\n0,0\n100,2\n200,1\n")
+    b = load_sweep(p)
+    assert b.fingerprint != a.fingerprint
+    with pytest.raises(H2loopError, match="its scenario or the overrides changed"), claim(out, b, _keys_of(p), 2):
+        pass
+    plain = load_sweep(_sweep(tmp_path, KP, "plain.toml"))
+    items = sorted((k, repr(v)) for k, v in flatten(plain.base_data))
+    assert plain.base.files == () and plain.fingerprint == hashlib.sha256(repr(items).encode()).hexdigest()[:16]

@@ -6,7 +6,7 @@ Format::
                                    # to this file ("my_set.toml", e.g. one written by h2loop fit); the set
                                    # names the system
     description = "one line"
-    [plant.stack]                  # overrides of any plant.* / controller.* key of the parameter set
+    [plant.stack]                  # overrides of any plant.* / controller.* / analysis.* key of the set
     cells = 40
     [signals.grade]                # replaces the system's default signal of that name
     kind = "steps"                 # constant | step | steps | ramp | piecewise_linear | table (a file column);
@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import hashlib
 import math
 import reprlib
 import tomllib
@@ -51,7 +52,7 @@ from ..core.tomlfile import check_depth, read_toml
 
 __all__ = ["ScenarioSpec", "load_scenario", "parse_overrides", "apply_overrides", "flatten"]
 
-_TOP = ("params", "description", "plant", "controller", "signals", "initial", "simulation")
+_TOP = ("params", "description", "plant", "controller", "analysis", "signals", "initial", "simulation")
 
 
 class _Strict(pydantic.BaseModel):
@@ -152,6 +153,10 @@ class ScenarioSpec:
     description: str
     source: str
     distance_signals: dict = dataclasses.field(default_factory=dict)
+    files: tuple = ()
+    """``(label, file name, sha256 of its bytes)`` of every file the scenario reads besides itself: route and table
+    files of its signals (label ``signals.NAME``) and a parameter-set file (label ``params``); a sweep's
+    fingerprint hashes them, so that editing a route file makes a reused sweep folder refuse."""
 
     def system(self):
         """Build the system the parameter set names, with the file's signals by distance (a user's route)."""
@@ -230,7 +235,8 @@ def _pydantic_error(section: str, e: pydantic.ValidationError, model) -> Scenari
     return ScenarioError(f"{key} = {value!r}: {err['msg']}")
 
 
-_TABLES = {"plant": "[plant.stack]", "controller": "[controller]", "signals": "[signals.NAME]",
+_TABLES = {"plant": "[plant.stack]", "controller": "[controller]", "analysis": "[analysis]",
+           "signals": "[signals.NAME]",
            "initial": "[initial] with 'STATE = value' lines", "simulation": "[simulation] with 'duration = 10.0'"}
 
 
@@ -264,7 +270,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         if section in data and not isinstance(data[section], dict):
             raise ScenarioError(f"{name}: {section} = {reprlib.repr(data[section])} must be a table, e.g. {example}")
     overrides = {}
-    for section in ("plant", "controller"):
+    for section in ("plant", "controller", "analysis"):
         for key, value in flatten(data.get(section, {}), section):
             if key not in ps.parameters:
                 close = difflib.get_close_matches(key, list(ps.keys()), n=3, cutoff=0.6)
@@ -281,6 +287,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     except pydantic.ValidationError as e:
         raise _pydantic_error("simulation", e, SimulationSection) from None
     signals, units, by_distance = {}, {}, {}
+    files = [_digest("params", data["params"], base)] if param_registry.is_file_name(data["params"]) else []
     for sig_name, body in (data.get("signals") or {}).items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
@@ -289,11 +296,14 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
 
             signals[sig_name] = table_signal(sig_name, body, base)
             units[sig_name] = column_unit(body["column"])
+            files.append(_digest(f"signals.{sig_name}", body["file"], base))
             continue
         if body.get("kind") in ("route", "distance_steps"):  # by distance (io/route_signal.py)
             from .route_signal import route_signal
 
             by_distance[sig_name] = route_signal(sig_name, body, base)
+            if body["kind"] == "route":
+                files.append(_digest(f"signals.{sig_name}", body["file"], base))
             continue
         try:
             section = SignalSection.model_validate(body)
@@ -313,4 +323,16 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
     solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
     scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
     desc = data.get("description", "")
-    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance)
+    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance,
+                        tuple(files))
+
+
+def _digest(label: str, name: str, base) -> tuple:
+    """``(label, file name, sha256)`` of a file the scenario names (relative to its folder ``base``), read
+    after its reader accepted it."""
+    path = Path(name)
+    path = path if path.is_absolute() else (Path(base) if base is not None else Path.cwd()) / path
+    try:
+        return label, path.name, hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError as e:
+        raise ScenarioError(f"{label}: cannot read {path}: {e.strerror or e}") from None

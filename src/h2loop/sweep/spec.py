@@ -111,8 +111,12 @@ class SweepSpec:
 
     @property
     def fingerprint(self) -> str:
-        """Hash of the scenario with the sweep's overrides: part of every design's key."""
+        """Hash of the scenario with the sweep's overrides and of the files it reads (route, table and
+        parameter-set files, by content): part of every design's key."""
         items = sorted((k, repr(v)) for k, v in flatten(self.base_data))
+        files = self.base.files
+        if files:  # (a scenario that reads no file keeps the fingerprint it always had)
+            items.append(("files", repr(files)))
         return hashlib.sha256(repr(items).encode()).hexdigest()[:16]
 
 
