@@ -1,6 +1,8 @@
 """The hybrid bicycle system (systems.hybrid_bicycle): energy closure, trajectory columns, distance-indexed
 signals, the pedelec rules and the rating metrics (reference spec hybrid.md §4, §6, §7, §10)."""
 
+from pathlib import Path
+
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -204,3 +206,120 @@ def test_sweep_metrics_equal_single_runs(tmp_path):
                      "hydrogen [g/km]", "energy balance residual [-]", "min bus voltage [V]"):
             assert row[f"metric:{name}"] == pytest.approx(float(summary["metrics"][name]), rel=1e-12,
                                                           abs=1e-15), (k, q, name)
+
+
+R200 = Path(__file__).resolve().parents[1] / "scenarios" / "hybrid_bicycle_r200.toml"
+R200_REFERENCE = {"armature current [A]": 9.522, "motor shaft power [W]": 138.7, "motor power [W]": 195.1,
+                  "stack power [W]": 205.4}
+"""hybrid.md §6.5 and §8.3: the R200 cycle at its 20 km/h equilibrium (stack = bus/η_fc, follower at z_ref)."""
+R200_G_PER_KM = {20.0: 0.491, 30.0: 0.471, 40.0: 0.461}
+
+
+def _quasi_static(ps, v, grade=0.0):
+    """Steady state at speed v [m/s] by hand (hybrid.md §6.5, §8.1): motor force, i_a, U_a, bus and shaft power."""
+    rw, kb, ra, b1 = (ps[k] for k in ("plant.bike.wheel_radius", "plant.motor.back_emf_constant",
+                                      "plant.motor.resistance", "plant.motor.viscous_friction"))
+    w = v / rw
+    mass = ps["plant.bike.mass"] + ps["plant.rider.mass"]
+    road = (0.5 * ps["plant.air.density"] * ps["plant.bike.drag_area"] * v * v
+            + mass * ps["plant.constants.gravity"] * (ps["plant.bike.rolling_coefficient"] + grade))
+    rider = 2 / np.pi * ps["plant.bike.crank_length"] * ps["plant.rider.pedal_force"] / (
+        ps["plant.bike.gear_ratio"] * rw)
+    i_a = ((road - rider) * rw + b1 * w) / kb
+    u_a = kb * w + ra * i_a
+    return {"road load [N]": road, "rider force [N]": rider, "armature current [A]": i_a,
+            "motor shaft power [W]": (kb * i_a - b1 * w) * w, "motor power [W]": u_a * i_a /
+            ps["plant.converter.efficiency"]}
+
+
+def _stack_g_per_km(ps, cells, p_fc, v):
+    """H2 [g/km] of the stack at power p_fc [W] and speed v: j from k A j V_cell(j) = P (§5 step 8), ṅ = k I/(2F)."""
+    from h2loop.controllers.ems import bisect, stack_power_fn
+    from h2loop.models import pem_stack
+    from h2loop.models.hybrid import hybrid_bicycle
+
+    sp = hybrid_bicycle(ps.with_overrides({"plant.stack.cells": cells})).params["stack"]
+    j = bisect(stack_power_fn(pem_stack.cell_voltage_rhs, sp), p_fc, 0.0, 0.999 * sp["limiting_current_density"])
+    return float(2.01588 * cells * sp["cell_area"] * j / (2 * sp["faraday"]) * 1000.0 / v)
+
+
+def test_r200_and_pedelec_reference_figures_by_hand():
+    """Oracle: the printed figures of hybrid.md §6.5 (R200: 60 rpm and 70 W rider at 20 km/h, road load 37.57 N =
+    rider + motor force, i_a = 9.522 A, shaft 138.7 W, bus 195.1 W = 9.76 Wh/km, stack 205.4 W → 0.491 / 0.471 /
+    0.461 g/km for k = 20 / 30 / 40) and §8.3 (pedelec R2 at 6 m/s: bus 45 / 184 / 274 W, shaft 38 / 136 / 188 W
+    on 0 / 1.7 / 2.6 %), from the shipped scenarios' parameters and the stack model; the ratio-mode current target
+    r_a τ̄/(γ K_b) of §4 is the equilibrium current."""
+    from h2loop.io import load_scenario
+
+    ps = load_scenario(R200).params
+    v = 20.0 / 3.6
+    rw, gamma, kb, b1 = (ps[k] for k in ("plant.bike.wheel_radius", "plant.bike.gear_ratio",
+                                         "plant.motor.back_emf_constant", "plant.motor.viscous_friction"))
+    tau_bar = 2 / np.pi * ps["plant.bike.crank_length"] * ps["plant.rider.pedal_force"]
+    assert ps["controller.pas.mode"] == "ratio" and ps["controller.pas.cutoff"]
+    assert v / rw / gamma * 30 / np.pi == pytest.approx(60.0, abs=0.05)
+    assert tau_bar * v / (rw * gamma) == pytest.approx(70.0, abs=0.05)
+    i_a = ps["controller.pas.assist_ratio"] * tau_bar / (gamma * kb)  # the ratio-mode current target (§4)
+    w = v / rw
+    q = {"armature current [A]": i_a, "motor shaft power [W]": (kb * i_a - b1 * w) * w,
+         "motor power [W]": (kb * w + ps["plant.motor.resistance"] * i_a) * i_a / ps["plant.converter.efficiency"]}
+    q["stack power [W]"] = q["motor power [W]"] / ps["plant.fc_converter.efficiency"]
+    road = _quasi_static(ps, v)
+    assert road["road load [N]"] == pytest.approx(37.57, abs=5e-3)  # 20 km/h is the equilibrium:
+    assert road["rider force [N]"] + q["motor shaft power [W]"] / v == pytest.approx(road["road load [N]"], abs=5e-3)
+    for k, ref in R200_REFERENCE.items():
+        assert q[k] == pytest.approx(ref, abs=0.05 if ref > 100 else 5e-4), k
+    assert q["motor power [W]"] / v / 3.6 == pytest.approx(9.76, abs=5e-3)  # Wh/km
+    for cells, ref in R200_G_PER_KM.items():
+        assert _stack_g_per_km(ps, cells, 205.4, v) == pytest.approx(ref, abs=5e-4), cells
+    pedelec = load_scenario(R200.with_name("hybrid_bicycle_pedelec.toml")).params
+    for grade, bus, shaft in ((0.0, 45, 38), (0.017, 184, 136), (0.026, 274, 188)):
+        q = _quasi_static(pedelec, pedelec["controller.speed_reference"], grade)
+        assert round(q["motor power [W]"]) == bus and round(q["motor shaft power [W]"]) == shaft
+        assert q["motor shaft power [W]"] < 250.0
+
+
+def _window_means(tr, lo, hi):
+    t = tr["time [s]"]
+    m = (t >= lo) & (t < hi)
+    out = {k: float(np.mean(tr[k][m])) for k in ("speed [m/s]", *R200_REFERENCE)}
+    i = np.nonzero(m)[0][[0, -1]]
+    dx = float(np.diff(tr["distance [m]"][i])[0])
+    out["hydrogen [g/km]"] = 2.01588 * float(np.diff(tr["hydrogen used [mol]"][i])[0]) * 1000.0 / dx
+    out["motor energy [Wh/km]"] = float(np.diff(tr["motor energy [J]"][i])[0]) / 3.6 / dx
+    return out
+
+
+def test_r200_cycle_settles_at_the_reference_operating_point():
+    """Oracle: hybrid.md §6.5/§8.3: the simulated R200 cycle (k = 30, ratio mode, follower) settles at 20 km/h
+    and the quasi-static figures: means over [240, 300) s (240 crank turns, so the pedal ripple averages out)
+    within 0.2 % (speed, i_a), 0.5 % (shaft and bus power) and 1 % (stack power, H2 0.471 g/km; the follower is
+    still restoring the launch's charge)."""
+    from h2loop.io import load_scenario, run_spec
+
+    tr = run_spec(load_scenario(R200, {"simulation.duration": 300.0}))[1]
+    got = _window_means(tr, 240.0, 300.0)
+    assert got["speed [m/s]"] == pytest.approx(20 / 3.6, rel=2e-3)
+    assert got["armature current [A]"] == pytest.approx(9.522, rel=2e-3)
+    assert got["motor shaft power [W]"] == pytest.approx(138.7, rel=5e-3)
+    assert got["motor power [W]"] == pytest.approx(195.1, rel=5e-3)
+    assert got["stack power [W]"] == pytest.approx(205.4, rel=1e-2)
+    assert got["hydrogen [g/km]"] == pytest.approx(0.471, rel=1e-2)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cells", sorted(R200_G_PER_KM))
+def test_r200_full_cycle(cells):
+    """Oracle: hybrid.md §6.5/§8.3 on the whole 1800 s cycle: over its last 300 s H2 within 0.5 % of 0.491 /
+    0.471 / 0.461 g/km (k = 20 / 30 / 40) and 9.76 Wh/km; §6.6: within the 250 W rating (no time above it, P_30 over
+    a full 1800 s window below it, θ_max ≤ 1), no assist above 25 km/h; charge sustained (§7)."""
+    from h2loop.io import load_scenario, run_spec
+
+    _, tr, summary = run_spec(load_scenario(R200, {"plant.stack.cells": cells}))
+    got = _window_means(tr, 1500.0, 1800.0)
+    assert got["hydrogen [g/km]"] == pytest.approx(R200_G_PER_KM[cells], rel=5e-3)
+    assert got["motor energy [Wh/km]"] == pytest.approx(9.76, rel=5e-3)
+    m = summary["metrics"]
+    assert m["time above rating [s]"] == 0.0 and not m["P_30 whole-run mean"] and m["P_30 [W]"] < 250.0
+    assert m["winding heating proxy max [-]"] <= 1.0 and m["max assisted speed [m/s]"] <= 25 / 3.6
+    assert m["charge sustained"] and not m["finished"] and m["energy balance residual [-]"] <= 1e-9

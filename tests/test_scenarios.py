@@ -13,7 +13,7 @@ from h2loop.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = sorted((ROOT / "scenarios").glob("*.toml"))
-SHORTENED = {"ethanol_bicycle.toml": 4.0, "hybrid_bicycle_pedelec.toml": 20.0}
+SHORTENED = {"ethanol_bicycle.toml": 4.0, "hybrid_bicycle_pedelec.toml": 20.0, "hybrid_bicycle_r200.toml": 20.0}
 """Scenarios run here over a shorter horizon [s] (their full runs take minutes; tests of their own cover them)."""
 
 
