@@ -72,6 +72,36 @@ def test_constant_voltage_analytic_energy(plant):
     assert traj["energy [J]"][-1] == pytest.approx(E, rel=1e-9)
 
 
+def test_energy_without_regeneration_analytic(plant):
+    """Oracle: the constant-voltage solution from a speed above the back-EMF speed u/k: ω = ω∞ + (ω0 − ω∞)e^{-t/τ},
+    i = (u − kω)/R < 0 until t_z = τ ln((ω0 − ω∞)/(u/k − ω∞)); E credits the regenerated part, E⁺ = ∫ u i⁺ dt
+    starts at t_z: E⁺ = (u/R)[u (T − t_z) − k (ω∞ (T − t_z) + (ω0 − ω∞) τ (e^{-t_z/τ} − e^{-T/τ}))] (rel 1e-6: the
+    i⁺ kink inside one RK4 step); the system's summary reports both (maghfiroh2020, item 7 of the hybrid issue)."""
+    p = {k: float(v) for k, v in plant.constants(plant.params).items()}
+    u, T = 6.0, 30.0
+    c = p["k"] ** 2 / p["R"] + p["b"]
+    tau, w_inf = p["J"] / c, p["k"] * u / p["R"] / c
+    w0 = 1.5 * u / p["k"]
+    traj = simulate(plant, None, Scenario(T, {"voltage": Constant(u), "load mass": Constant(0.0)},
+                                          initial_state={"shaft speed": w0},
+                                          solver=SolverOptions("rk4", step=0.01), tick=0.5))
+
+    def e_from(t0):
+        return u / p["R"] * (u * (T - t0) - p["k"] * (w_inf * (T - t0) + (w0 - w_inf) * tau *
+                                                      (np.exp(-t0 / tau) - np.exp(-T / tau))))
+
+    t_z = tau * np.log((w0 - w_inf) / (u / p["k"] - w_inf))
+    assert 0 < t_z < T
+    assert traj["energy [J]"][-1] == pytest.approx(e_from(0.0), rel=1e-9)
+    assert traj["energy without regeneration [J]"][-1] == pytest.approx(e_from(t_z), rel=1e-6)
+    assert e_from(t_z) > e_from(0.0)
+    s = build(PS)
+    run = simulate(s.plant, s.controllers, Scenario(10.0, s.signals, solver=SolverOptions("rk4", step=0.01)))
+    summ = s.summarize(run)
+    e_plus = run["energy without regeneration [J]"]
+    assert summ["Energy without regeneration"] == float(e_plus[-1] - e_plus[0]) >= summ["Energy"]
+
+
 def test_saturation_and_load_steady_state(plant):
     """Oracle: the steady state (k u/R - μ m g r)/(k²/R + b) with u clipped to 12 V; 12 V gives 200 rpm."""
     p = {k: float(v) for k, v in plant.constants(plant.params).items()}

@@ -101,11 +101,14 @@ def build(params) -> System:
 
 
 def summarize(traj) -> dict:
-    """Energy [J] (the plant's energy state), ISE/IAE/ITAE of the speed error [rpm² s, rpm s, rpm s²], and
-    ``step_info`` (python-control names) of the speed against the final set point."""
+    """Energy [J] (the plant's energy state, regeneration credited), the energy without crediting regeneration
+    (``∫ u i⁺ dt``, the ``energy without regeneration`` state), ISE/IAE/ITAE of the speed error [rpm² s, rpm s,
+    rpm s²], and ``step_info`` (python-control names) of the speed against the final set point."""
     t, y, r = traj.t, traj["speed [rpm]"], traj[REFERENCE]
     e = r - y
-    out = {"Energy": float(traj["energy [J]"][-1] - traj["energy [J]"][0]), "ISE": ise(t, e),
+    e_plus = traj["energy without regeneration [J]"]
+    out = {"Energy": float(traj["energy [J]"][-1] - traj["energy [J]"][0]),
+           "Energy without regeneration": float(e_plus[-1] - e_plus[0]), "ISE": ise(t, e),
            "IAE": iae(t, e), "ITAE": itae(t, e),
            "Energy (trapezoid of u i)": energy(t, traj["electrical power [W]"])}
     out.update(step_info(t, y, yfinal=float(r[-1])))
