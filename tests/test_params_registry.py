@@ -22,7 +22,8 @@ def test_every_set_loads_and_builds(name):
     assert ps.name == name and ps.source and ps.description
     for key, p in ps.parameters.items():
         assert p.unit, f"{name}: {key} has no unit"
-        assert key.split(".")[0] in ("plant", "controller"), f"{name}: key {key} outside plant./controller."
+        assert key.split(".")[0] in ("plant", "controller", "analysis"), \
+            f"{name}: key {key} outside plant./controller./analysis."
         p.check(p.value)
     system = systems.build(ps)
     assert system.plant.states

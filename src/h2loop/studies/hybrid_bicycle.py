@@ -16,7 +16,9 @@ the Pareto front of hydrogen per km against stack size and the answer (:mod:`.hy
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
+from .. import params as registry
 from ..core.errors import H2loopError
 from ..io.atomic import write_text
 from ..io.results import write_json
@@ -24,11 +26,12 @@ from .comparison import load_published, markdown_table, write_comparison
 from .hybrid_bicycle_analysis import CELLS, M, answer, designs_table, pareto_front
 from .hybrid_bicycle_report import CAUSES, FIGURES, figure_maps, figure_pareto, figure_ramps, report_text, rows
 from .hybrid_bicycle_runs import baselines, run_sweeps
-from .start import begin
 
 __all__ = ["reproduce", "declared_figures", "STUDY"]
 
 STUDY = "hybrid_bicycle"
+PARAMS = "hung2020_hybrid"
+"""The study's parameter set (hybrid.md §9: ``hung2020`` + the hybrid keys), named apart from the study."""
 RESIDUAL_LIMIT = 1e-6
 
 
@@ -40,7 +43,7 @@ def declared_figures(quick: bool = False) -> dict:
 def reproduce(out_dir, quick=False, progress=None) -> dict:
     """Run the study; write the sweeps, comparison.csv, report.md, summary.json, figures; return the summary."""
     t_start = time.perf_counter()
-    out, ps, say = begin(out_dir, STUDY, progress)
+    out, ps, say = _begin(out_dir, progress)
     frames, info = run_sweeps(out, quick, say)
     df = designs_table(frames)
     if (df["status"] != "ok").any():
@@ -76,3 +79,10 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
             "captions": dict(FIGURES), "causes": CAUSES, "settings": settings,
             "report": str(out / "report.md"), "comparison": str(out / "comparison.csv"),
             "energy balance residual [-]": residual, "answers": answers}
+
+
+def _begin(out_dir, progress):
+    """As :func:`.start.begin`, with the parameter set :data:`PARAMS` (not the set named as the study)."""
+    out = Path(out_dir) / STUDY
+    out.mkdir(parents=True, exist_ok=True)
+    return out, registry.load(PARAMS), progress or (lambda message: None)
