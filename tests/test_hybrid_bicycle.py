@@ -105,6 +105,26 @@ def test_pedelec_taper_and_bus_current_limit():
     assert float(d_bus) * i_a / 0.95 == pytest.approx(i_lim, rel=1e-12)
 
 
+def test_ratio_mode_current_target_by_hand():
+    """Oracle: hybrid.md §4 ratio mode by hand: τ̄_n = τ̄_{n−1} + (T_s/τ_f)(τ_c − τ̄_{n−1}), s = min(τ̄/τ_on, 1),
+    i* = c(v) s r_a τ̄/(γ K_b), d = (K_b ω + R_a i*)/V_bus below the limits, no PI (the integrator is unchanged);
+    with the taper, c(v) scales the target, not the ratio."""
+    s = systems.build(PS.with_overrides({"controller.pas.mode": "ratio", "controller.pas.cutoff": True}))
+    pas = s.controllers[2]
+    p = pas.params
+    y = {"speed": 5.0, "crank angle": 0.3, "bus voltage": 38.0, "stack power": 200.0}
+    state = (jnp.asarray(9.0), jnp.asarray(0.123))
+    out, (tau, integ) = pas.step(0.0, y, {}, state, p)
+    tau_ref = 9.0 + (0.01 / 0.5) * (0.175 * 125.0 * abs(np.cos(0.3)) - 9.0)
+    i_star = min(tau_ref / 10.0, 1.0) * 2.0 * tau_ref / (4.0 * 0.9)
+    assert float(tau) == pytest.approx(tau_ref, rel=1e-14) and float(integ) == 0.123
+    assert float(out["converter ratio"]) == pytest.approx((0.9 * 5.0 / 0.34 + 0.5 * i_star) / 38.0, rel=1e-12)
+    v = 6.5
+    out, _ = pas.step(0.0, {**y, "speed": v}, {}, state, p)
+    c = (6.9444 - v) / (6.9444 - 6.1111)
+    assert float(out["converter ratio"]) == pytest.approx((0.9 * v / 0.34 + 0.5 * c * i_star) / 38.0, rel=1e-12)
+
+
 def test_rating_metrics_by_hand():
     """Oracle: hand counts: 3 of 5 samples above 250 W → 0.03 s; whole-run mean flagged for a short run;
     θ_1 = (1 − e^{−T_s/τ_th}) (i/I_r)² after one sample."""
@@ -247,7 +267,8 @@ def test_r200_and_pedelec_reference_figures_by_hand():
     """Oracle: the printed figures of hybrid.md §6.5 (R200: 60 rpm and 70 W rider at 20 km/h, road load 37.57 N =
     rider + motor force, i_a = 9.522 A, shaft 138.7 W, bus 195.1 W = 9.76 Wh/km, stack 205.4 W → 0.491 / 0.471 /
     0.461 g/km for k = 20 / 30 / 40) and §8.3 (pedelec R2 at 6 m/s: bus 45 / 184 / 274 W, shaft 38 / 136 / 188 W
-    on 0 / 1.7 / 2.6 %), from the shipped scenarios' parameters and the stack model; the ratio-mode current target
+    on 0 / 1.7 / 2.6 %) and the §8.1 demand table at 10.19 m/s (i_a, bus and shaft power on the five grades), from
+    the shipped scenarios' parameters and the stack model; the ratio-mode current target
     r_a τ̄/(γ K_b) of §4 is the equilibrium current."""
     from h2loop.io import load_scenario
 
@@ -277,6 +298,11 @@ def test_r200_and_pedelec_reference_figures_by_hand():
         q = _quasi_static(pedelec, pedelec["controller.speed_reference"], grade)
         assert round(q["motor power [W]"]) == bus and round(q["motor shaft power [W]"]) == shaft
         assert q["motor shaft power [W]"] < 250.0
+    for grade, i_a, bus, shaft in ((0.0, 10.25, 346, 272), (0.017, 16.42, 608, 438), (0.026, 19.69, 763, 527),
+                                   (-0.017, 4.07, 124, 105), (-0.026, 0.80, 23, 17)):  # §8.1 at 10.19 m/s
+        q = _quasi_static(PS, 10.19, grade)
+        assert round(q["armature current [A]"], 2) == i_a and round(q["motor power [W]"]) == bus
+        assert round(q["motor shaft power [W]"]) == shaft
 
 
 def _window_means(tr, lo, hi):
