@@ -286,9 +286,29 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
         s = SimulationSection.model_validate(sim)
     except pydantic.ValidationError as e:
         raise _pydantic_error("simulation", e, SimulationSection) from None
-    signals, units, by_distance = {}, {}, {}
-    files = [_digest("params", data["params"], base)] if param_registry.is_file_name(data["params"]) else []
-    for sig_name, body in (data.get("signals") or {}).items():
+    signals, units, by_distance, files = _signals(data.get("signals") or {}, base)
+    if param_registry.is_file_name(data["params"]):
+        files.insert(0, _digest("params", data["params"], base))
+    initial = data.get("initial") or {}
+    for k, v in initial.items():
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ScenarioError(f"initial.{k} = {v!r} is not a number")
+        if not (math.isfinite(v) and abs(v) <= SIGNAL_LIMIT):
+            raise ParameterError(f"initial.{k}", v, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
+    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
+                   for g in s.groups)
+    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
+    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
+    desc = data.get("description", "")
+    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance,
+                        tuple(files))
+
+
+def _signals(sections: dict, base):
+    """``(signals of time, their units, signals by distance, digests of the files they read)`` of the
+    ``[signals.*]`` tables."""
+    signals, units, by_distance, files = {}, {}, {}, []
+    for sig_name, body in sections.items():
         if not isinstance(body, dict):
             raise ScenarioError(f"signals.{sig_name} must be a table with a 'kind'")
         if body.get("kind") == "table":  # a column of a CSV/Parquet file (io/table_signal.py)
@@ -312,19 +332,7 @@ def scenario_from_dict(data: dict, source: str = "", name: str = "scenario", bas
             raise _pydantic_error(f"signals.{sig_name}", e, SignalSection) from None
         if section.unit is not None:
             units[sig_name] = section.unit
-    initial = data.get("initial") or {}
-    for k, v in initial.items():
-        if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ScenarioError(f"initial.{k} = {v!r} is not a number")
-        if not (math.isfinite(v) and abs(v) <= SIGNAL_LIMIT):
-            raise ParameterError(f"initial.{k}", v, f"a finite number with |x| <= {SIGNAL_LIMIT:g}")
-    groups = tuple((tuple(g.components), SolverOptions(g.solver, g.step, g.rtol, g.atol, g.max_steps))
-                   for g in s.groups)
-    solver = SolverOptions(s.solver, s.step, s.rtol, s.atol, s.max_steps, groups)
-    scenario = Scenario(s.duration, signals, dict(initial), solver, s.log_interval, units=units)
-    desc = data.get("description", "")
-    return ScenarioSpec(ps, scenario, signals, desc if isinstance(desc, str) else "", source, by_distance,
-                        tuple(files))
+    return signals, units, by_distance, files
 
 
 def _digest(label: str, name: str, base) -> tuple:
