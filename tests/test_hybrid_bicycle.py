@@ -349,3 +349,23 @@ def test_r200_full_cycle(cells):
     assert m["time above rating [s]"] == 0.0 and not m["P_30 whole-run mean"] and m["P_30 [W]"] < 250.0
     assert m["winding heating proxy max [-]"] <= 1.0 and m["max assisted speed [m/s]"] <= 25 / 3.6
     assert m["charge sustained"] and not m["finished"] and m["energy balance residual [-]"] <= 1e-9
+
+
+def test_the_set_is_hung2020_plus_the_hybrid_keys():
+    """Oracle: hybrid.md §9: ``hung2020_hybrid`` = ``hung2020`` + the new keys: every hung2020 key with its value,
+    unit and range, except ``controller.speed_control`` (true: hybrid.md §4, on a 36-42 V bus d_0 = 1 would
+    over-assist); the new keys are the battery, stack converter, stack limits, bus controller, pedelec, route,
+    energy manager and rating keys of §9."""
+    base = params.load("hung2020")
+    for key, p in base.parameters.items():
+        q = PS.parameter(key)
+        same = (q.value, q.unit, q.min, q.max) == (p.value, p.unit, p.min, p.max)
+        assert same or (key == "controller.speed_control" and q.value is True), key
+    new = set(PS.keys()) - set(base.keys())
+    prefixes = ("plant.battery.", "plant.fc_converter.", "plant.stack.", "controller.pas.", "controller.ems.",
+                "controller.route", "controller.bus_current_limit", "analysis.")
+    assert all(k.startswith(prefixes) for k in new), sorted(new)
+    for key in ("plant.battery.thermal", "plant.battery.ambient_temperature", "plant.battery.heat_capacity",
+                "plant.battery.conductance", "analysis.rated_power", "analysis.rating_window",
+                "analysis.thermal_time", "controller.pas.mode", "controller.ems.grid"):
+        assert key in new, key
