@@ -158,6 +158,9 @@ def test_rating_keys_window_and_rated_current():
     for _ in range(4):
         theta.append(theta[-1] * a + (1 - a) * 0.25)
     assert short["winding heating proxy max [-]"] == pytest.approx(max(theta), rel=1e-12)
+    assert short["continuous rating respected"]  # θ_max = 0.25 (1 − a⁴) ≤ 1
+    hot = {**cols, "armature current [A]": np.full(5, 9.0)}  # (9/4)² = 5.06: θ_1 = 5.06 (1 − a) > 1
+    assert not _rating(hot, 0.01, Rating(255.0, 0.03, 0.02), 4.0)["continuous rating respected"]
     assert _rating(cols, 0.01, Rating(255.0, 0.05, 0.02), 4.0)["P_30 whole-run mean"]
 
 
@@ -347,7 +350,7 @@ def test_r200_full_cycle(cells):
     assert got["motor energy [Wh/km]"] == pytest.approx(9.76, rel=5e-3)
     m = summary["metrics"]
     assert m["time above rating [s]"] == 0.0 and not m["P_30 whole-run mean"] and m["P_30 [W]"] < 250.0
-    assert m["winding heating proxy max [-]"] <= 1.0 and m["max assisted speed [m/s]"] <= 25 / 3.6
+    assert m["continuous rating respected"] and m["max assisted speed [m/s]"] <= 25 / 3.6
     assert m["charge sustained"] and not m["finished"] and m["energy balance residual [-]"] <= 1e-9
 
 

@@ -13,7 +13,8 @@ Over the ticks ``n = 0..n_f`` (``n_f`` the finish tick, else the last):
   ``max(E_fc + |E_bch|, 1 J)``;
 - rating (Reg. (EU) 168/2013: 250 W continuous) on the shaft power ``P_sh``: time above the rating, the largest
   1800-s moving mean ``P_30`` (whole-run mean, flagged, for shorter runs), the winding-heating proxy
-  ``θ_{n+1} = θ_n e^{−T_s/τ_th} + (1 − e^{−T_s/τ_th})(i_a⁺/I_r)²`` and the highest assisted speed;
+  ``θ_{n+1} = θ_n e^{−T_s/τ_th} + (1 − e^{−T_s/τ_th})(i_a⁺/I_r)²`` (the continuous rating respected if
+  ``θ_max ≤ 1``) and the highest assisted speed;
 - flags: ``battery limit`` (SOC outside [0, 1]), C-rate and cell-voltage excursions, soft SOC window left,
   against each design's own limits (``plant.battery.max_discharge_rate``, ``max_charge_rate``,
   ``min_cell_voltage``, ``max_cell_voltage``, ``controller.ems.soc_min``, ``soc_max``; hybrid.md §12.7);
@@ -99,6 +100,7 @@ def _rating(cols, ts, rating: Rating, i_rated: float):
         theta = theta * a + (1 - a) * v
         th_max = max(th_max, theta)
     out["winding heating proxy max [-]"] = th_max
+    out["continuous rating respected"] = bool(th_max <= 1.0)
     d = np.asarray(cols["converter ratio [-]"])
     v = np.asarray(cols["speed [m/s]"])
     out["max assisted speed [m/s]"] = float(v[d > 0].max()) if np.any(d > 0) else 0.0
