@@ -1,7 +1,8 @@
 """The public API's docstring examples run as doctests.
 
 Oracle: each example states its expected output (derived by hand in the docstring: the analytic response of a
-lag, the Jacobian of two cascaded lags, their equilibrium), and doctest compares it with what the code prints.
+lag, the Jacobian of two cascaded lags, their equilibrium, a study of a lag against its analytic step
+response), and doctest compares it with what the code prints.
 The list below is what must carry an ``Examples`` section (issue 17.3).
 """
 
@@ -12,9 +13,10 @@ import pytest
 
 import h2loop
 from h2loop.analysis import find_operating_point, linearize
+from h2loop.studies import Study
 
 DOCUMENTED = {"simulate": h2loop.simulate, "batch": h2loop.batch, "connect": h2loop.connect,
-              "linearize": linearize, "find_operating_point": find_operating_point}
+              "linearize": linearize, "find_operating_point": find_operating_point, "Study": Study}
 
 
 @pytest.mark.parametrize("name", sorted(DOCUMENTED))

@@ -8,8 +8,11 @@ from pathlib import Path
 import pytest
 
 from h2loop import params
-from h2loop.studies import hung2020, hung2020_consistency
-from h2loop.studies.comparison import COLUMNS, load_published
+from h2loop.studies import hung2020
+from h2loop.studies.comparison import COLUMNS
+from h2loop.studies.hung2020 import consistency, figures
+from h2loop.studies.hung2020.comparison import reference_rows
+from h2loop.studies.published import load_published
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
@@ -28,11 +31,11 @@ def test_quick_reproduction_writes_every_output(quick):
     with (d / "comparison.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert tuple(rows[0]) == COLUMNS
-    assert len(rows) == len(res["rows"]) >= 20
-    names = {p.name for p in res["figures"]}
+    assert len(rows) == len(res.rows) >= 20
+    names = {p.name for p in res.figures}
     for n in (3, 4, 5, 6, 7, 8, 9, 10):
         assert any(name.startswith(f"fig{n:02d}_") for name in names), n
-    for p in res["figures"]:
+    for p in res.figures:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     report = (d / "report.md").read_text()
     assert "Physical consistency" in report and "fig10_slope.png" in report
@@ -43,21 +46,34 @@ def test_quick_rows_carry_sources(quick):
     """Oracle: every published number of studies/data/hung2020_published.toml names its table, figure or
     section, and the nominal efficiency of Table 2 (48 %) is reproduced to the printed digits."""
     _, res, _ = quick
-    pub = load_published("hung2020")
-    for row in res["rows"]:
+    pub = {p.key: p for p in load_published("hung2020")}
+    for row in res.rows:
         assert row.source.startswith(("Section", "Table", "Fig"))
-    eff = next(r for r in res["rows"] if r.quantity == pub["nominal_efficiency"]["quantity"])
+    eff = next(r for r in res.rows if r.quantity == pub["nominal_efficiency"].quantity)
     assert round(eff.reproduced) == 48
+
+
+def test_no_published_number_is_dropped(quick):
+    """Oracle: studies/data/hung2020_published.toml: one row per published number, in its order; those the
+    reduced run cannot compute (k = 30 is not run) and the motor's rating say "not computed" and why."""
+    _, res, _ = quick
+    pub = load_published("hung2020")
+    assert [r.quantity for r in res.rows] == [p.quantity for p in pub]
+    missing = {r.quantity: r for r in res.rows if r.reproduced is None}
+    assert set(missing) == {"stack power, k = 30", "stack power gain, k = 10 -> 30", "distance gain, k = 30 -> 40",
+                            "velocity gain, k = 30 -> 40", "electric motor power rating"}
+    assert all(r.note.startswith("not computed: ") for r in missing.values())
+    assert missing["stack power, k = 30"].cause == "not run" and "k = 30" in missing["stack power, k = 30"].note
 
 
 def test_consistency_findings_of_the_spec():
     """Oracle: spec section 5 (printed digits): Faraday-implied 8.8 / 15.5 / 19.9 A, 0.97 / 0.92 / 0.91 V per
     cell, 77 / 74 / 72 % LHV; air/fuel 3.57 = (1.5/1.0)/(2·0.21); SLPM reading 1.19 V; drag area 1.1 m² for
     75 N at ~10 m/s; cut-off 3.7 m/s for 10 cells; 17.7 mV per cell from the pressure; M v/η 1400-1500."""
-    pub, ps = load_published("hung2020"), params.load("hung2020")
+    pub, ps = {p.key: p.value for p in load_published("hung2020")}, params.load("hung2020")
     contrast = {"pi_fuel_lpm": [2.4, 4.6, 6.1], "k_power": {40.0: 346.0}, "force_max": 74.1,
                 "pressure_gain": (5.6, 1.6, 1.4)}
-    text, n = hung2020_consistency.findings(pub, ps, contrast)
+    text, n = consistency.findings(pub, ps, contrast)
     assert len(text) == 5
     assert [round(i, 1) for i in n["implied stack current [A]"]] == [8.8, 15.5, 19.9]
     assert [round(v, 2) for v in n["implied cell voltage [V]"]] == [0.97, 0.92, 0.91]
@@ -89,16 +105,15 @@ def test_scenario_files_validate_with_overrides(name):
 
 
 def test_report_page_shows_every_declared_figure(quick, tmp_path):
-    """Oracle: the figures the study declares (``hung2020_figures.declared_figures(quick=True)``),
+    """Oracle: the figures the study declares (``hung2020.figures.declared_figures(quick=True)``),
     which are the PNG files it wrote, each decoded by headless chromium in the page (naturalWidth > 0); the
     page's text has no raw Markdown, nan or -0.0 %, and cites only documents of the repository."""
-    from h2loop.studies import hung2020_figures
     from h2loop.studies.index import write_index
     from page_check import assert_readable, probe
 
     out, res, _ = quick
-    declared = hung2020_figures.declared_figures(quick=True)
-    assert set(declared) == {Path(f).name for f in res["figures"]} == {p.name for p in (out / "hung2020").glob("*.png")}
+    declared = figures.declared_figures(quick=True)
+    assert set(declared) == {Path(f).name for f in res.figures} == {p.name for p in (out / "hung2020").glob("*.png")}
     seen = probe(write_index(out, {"hung2020": res}), tmp_path)
     assert_readable(seen, declared)
 
@@ -111,11 +126,8 @@ def test_full_reproduction(tmp_path):
     res = hung2020.reproduce(tmp_path, quick=False)
     text = (tmp_path / "hung2020" / "report.md").read_text()
     assert "Reference values of an independent implementation" in text
-    rows = {r.quantity: r for r in res["rows"]}
+    rows = {r.quantity: r for r in res.rows}
     for q in ("stack power with control, grade 1.7 %", "stack power with control, grade 2.6 %",
               "speed drop without control, grade 1.7 %", "speed drop without control, grade 2.6 %"):
         assert abs(rows[q].rel_error) < 0.07, q
-    from h2loop.studies.hung2020_rows import reference_rows
-
-    runs = hung2020.run_all(hung2020.FULL)
-    assert max(e for *_, e in reference_rows(runs, hung2020.FULL)) < 1e-8
+    assert max(e for *_, e in reference_rows(res.results)) < 1e-8

@@ -1,8 +1,11 @@
 """Each seed paper as code, and h2loop's own studies (the ethanol chain): scenarios, comparison, report.
 
-A study module defines ``reproduce(out_dir, quick=False, progress=None) -> dict`` writing
-``out_dir/<study>/comparison.csv``, ``report.md`` and the figures, and returning a summary (the rows, the
-figure paths, the wall time). ``quick=True`` runs the reduced version used by the tests.
+A study is a :class:`Study` (:mod:`.base`): declared :class:`Case` objects run through the library, typed
+results, published numbers as data (:class:`Published`, :mod:`.published`) and one :class:`Report` rendered to
+``report.md`` and the HTML page (:mod:`.report`). Each study package defines
+``reproduce(out_dir, quick=False, progress=None)`` writing ``out_dir/<study>/comparison.csv``, ``report.md``
+and the figures and returning a :class:`StudyResult` (studies not yet ported return a dict with the same
+fields). ``quick=True`` runs the reduced version used by the tests.
 """
 
 from __future__ import annotations
@@ -10,6 +13,17 @@ from __future__ import annotations
 import importlib
 
 from ..core.errors import UnknownNameError
+from .base import Study as Study
+from .base import StudyResult as StudyResult
+from .case import Case as Case
+from .case import CaseRun as CaseRun
+from .published import NotComputed as NotComputed
+from .published import Published as Published
+from .report import Figure as Figure
+from .report import Paragraph as Paragraph
+from .report import Report as Report
+from .report import Section as Section
+from .report import Table as Table
 
 STUDIES = {
     "hung2020": "h2loop.studies.hung2020",

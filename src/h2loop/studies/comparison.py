@@ -19,7 +19,8 @@ from pathlib import Path
 
 from ..io.atomic import write_text
 
-__all__ = ["Row", "load_published", "write_comparison", "markdown_table", "COLUMNS", "CAUSES", "fmt_number",
+__all__ = ["Row", "load_published", "write_comparison", "markdown_table", "table_cells", "extra_titles", "COLUMNS",
+           "CAUSES", "fmt_number",
            "fmt_percent", "fmt_change", "summary"]
 
 COLUMNS = ("quantity", "unit", "published", "reproduced", "rel_error", "source", "note")
@@ -51,6 +52,9 @@ class Row:
     cause: str = ""
     """Why the row may not reproduce the published number: a key of :data:`CAUSES` or of the study's own
     causes given to :func:`summary` (empty: no known reason)."""
+    extra: tuple[tuple[str, float | None], ...] = ()
+    """Further values beside h2loop's, ``(column title, value)`` (e.g. the study run with another parameter
+    set); the tables and ``comparison.csv`` gain one column per title after the standard ones."""
 
     @property
     def rel_error(self) -> float | None:
@@ -72,21 +76,41 @@ def write_comparison(path, rows) -> Path:
     """Write ``comparison.csv`` atomically."""
     buf = io.StringIO()
     w = csv.writer(buf)
-    w.writerow(COLUMNS)
+    rows = list(rows)
+    titles = extra_titles(rows)
+    w.writerow(COLUMNS + titles)
     for r in rows:
         rel = r.rel_error
+        extra = dict(r.extra)
         w.writerow([r.quantity, r.unit, _num(r.published), _num(r.reproduced),
-                    "" if rel is None else f"{rel:.10g}", r.source, r.note])
+                    "" if rel is None else f"{rel:.10g}", r.source, r.note, *(_num(extra.get(t)) for t in titles)])
     return write_text(path, buf.getvalue())
 
 
-def markdown_table(rows) -> str:
-    """The rows as a Markdown table (4 significant digits, relative error in %)."""
-    out = ["| quantity | unit | published | reproduced | rel. error | source | note |",
-           "|---|---|---|---|---|---|---|"]
+def extra_titles(rows) -> tuple[str, ...]:
+    """The titles of the rows' extra columns (:attr:`Row.extra`), in order of first appearance."""
+    return tuple(dict.fromkeys(t for r in rows for t, _ in r.extra))
+
+
+def table_cells(rows) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+    """``(header, cells)`` of the comparison table people read (4 significant digits, relative error in %),
+    the one source of its Markdown and HTML forms."""
+    rows = list(rows)
+    titles = extra_titles(rows)
+    header = ("quantity", "unit", "published", "reproduced", "rel. error", *titles, "source", "note")
+    cells = []
     for r in rows:
-        out.append(f"| {r.quantity} | {r.unit} | {fmt_number(r.published, 6)} | {fmt_number(r.reproduced)} | "
-                   f"{fmt_percent(r.rel_error)} | {r.source} | {r.note} |")
+        extra = dict(r.extra)
+        cells.append((r.quantity, r.unit, fmt_number(r.published, 6), fmt_number(r.reproduced),
+                      fmt_percent(r.rel_error), *(fmt_number(extra.get(t)) for t in titles), r.source, r.note))
+    return header, cells
+
+
+def markdown_table(rows) -> str:
+    """The rows as a Markdown table (:func:`table_cells`)."""
+    header, cells = table_cells(rows)
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(c) + " |" for c in cells]
     return "\n".join(out) + "\n"
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .hung2020_figures import _plt, _save
+from .hung2020.figures import _plt, _save
 
 __all__ = ["FIGURES", "fig_ride", "fig_co", "fig_buffer_map", "dry_ppm"]
 

@@ -23,7 +23,9 @@ from pathlib import Path
 from .. import __version__
 from ..io.atomic import write_text
 from ..io.markdown import markdown_to_html
-from .comparison import Row, fmt_number, fmt_percent, summary
+from .base import StudyResult
+from .comparison import Row, summary, table_cells
+from .report import to_html
 
 __all__ = ["write_index", "deviation_class"]
 
@@ -65,16 +67,17 @@ def _rows_from_csv(path: Path) -> list[Row]:
 
 
 def _comparison_html(rows) -> str:
-    out = ['<table class="comparison"><thead><tr><th>quantity</th><th>unit</th><th>published</th>'
-           '<th>reproduced</th><th>deviation</th><th>source</th><th>note</th></tr></thead><tbody>']
-    for r in rows:
-        rel = r.rel_error
-        cells = (html.escape(r.quantity), html.escape(r.unit), fmt_number(r.published, 6), fmt_number(r.reproduced),
-                 fmt_percent(rel), html.escape(r.source), html.escape(r.note))
-        cls = "na" if r.cause == "definition" else deviation_class(rel)  # a baseline's 100 % of itself
-        out.append(f'<tr class="{cls}"><td>{cells[0]}</td><td>{cells[1]}</td>'
-                   f'<td class="num">{cells[2]}</td><td class="num">{cells[3]}</td><td class="num dev">{cells[4]}'
-                   f"</td><td>{cells[5]}</td><td>{cells[6]}</td></tr>")
+    rows = list(rows)
+    header, cells = table_cells(rows)
+    n_extra = len(header) - 7
+    kinds = ("", "", "num", "num", "num dev", *(["num"] * n_extra), "", "")
+    head = "".join(f"<th>{'deviation' if h == 'rel. error' else html.escape(h)}</th>" for h in header)
+    out = [f'<table class="comparison"><thead><tr>{head}</tr></thead><tbody>']
+    for r, row in zip(rows, cells, strict=True):
+        cls = "na" if r.cause == "definition" else deviation_class(r.rel_error)  # a baseline's 100 % of itself
+        tds = "".join(f'<td class="{k}">{html.escape(c)}</td>' if k else f"<td>{html.escape(c)}</td>"
+                      for k, c in zip(kinds, row, strict=True))
+        out.append(f'<tr class="{cls}">{tds}</tr>')
     out.append("</tbody></table>")
     return "".join(out)
 
@@ -88,10 +91,10 @@ def _figures_html(d: Path, captions: dict) -> str:
     return "\n".join(parts)
 
 
-def _settings_html(result: dict) -> str:
-    settings = dict(result.get("settings", {}))
-    if "wall_s" in result:
-        settings["wall time [s]"] = f"{result['wall_s']:.1f}"
+def _settings_html(settings, wall_s=None) -> str:
+    settings = dict(settings)
+    if wall_s is not None:
+        settings["wall time [s]"] = f"{wall_s:.1f}"
     if not settings:
         return ""
     return ('<h3>Settings of this run</h3><table class="settings"><tbody>' + "".join(
@@ -99,7 +102,26 @@ def _settings_html(result: dict) -> str:
         + "</tbody></table>")
 
 
-def _study_section(out: Path, name: str, result: dict) -> str:
+def _result_section(name: str, res: StudyResult) -> str:
+    """A study's section from its report model: summary, coloured table, figures, report text, settings."""
+    parts = [f'<section id="{name}"><h2>{html.escape(res.title)}</h2>']
+    if res.rows:
+        text = summary(res.rows, res.quick, res.causes)
+        parts.append(f'<p class="summary">{html.escape(text)}</p>')
+        parts.append("<h3>Published versus reproduced</h3>" + _comparison_html(res.rows))
+    if res.report.figures:
+        parts.append("<h3>Figures</h3>" + _figures_html(res.folder, res.captions))
+    body = to_html(res.report, level=4)
+    if body:
+        parts.append("<h3>Report</h3>" + body)
+    parts.append(_settings_html(res.settings, res.wall_s))
+    parts.append("</section>")
+    return "\n".join(parts)
+
+
+def _study_section(out: Path, name: str, result) -> str:
+    if isinstance(result, StudyResult):
+        return _result_section(name, result)
     d = out / name
     comp = d / "comparison.csv"
     rows = result.get("rows") or (_rows_from_csv(comp) if comp.is_file() else [])
@@ -119,7 +141,7 @@ def _study_section(out: Path, name: str, result: dict) -> str:
 
         parts.append("<h3>Report</h3>" + markdown_to_html(_without_duplicates(report.read_text()), image=image,
                                                            shift=2))
-    parts.append(_settings_html(result))
+    parts.append(_settings_html(result.get("settings", {}), result.get("wall_s")))
     parts.append("</section>")
     return "\n".join(parts)
 
@@ -145,10 +167,14 @@ def _without_duplicates(md: str) -> str:
     return md
 
 
+def _title(name, result) -> str:
+    return result.title if isinstance(result, StudyResult) else result.get("title", name)
+
+
 def write_index(out, results: dict, wall: float | None = None) -> Path:
     """Write ``out/index.html`` for the studies in ``results`` (name → the dict ``reproduce`` returned)."""
     out = Path(out)
-    nav = "".join(f'<a href="#{n}">{html.escape(r.get("title", n))}</a>' for n, r in results.items())
+    nav = "".join(f'<a href="#{n}">{html.escape(_title(n, r))}</a>' for n, r in results.items())
     head = (f"<p>h2loop {__version__} · Python {platform.python_version()} · "
             + (f"whole job {wall:.0f} s · " if wall is not None else "")
             + f"{len(results)} studies</p>"

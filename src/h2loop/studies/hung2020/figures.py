@@ -11,10 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.atomic import atomic_path
+from ...io.atomic import atomic_path
+from ...models import pem_stack as pem
+from ..report import Figure
 
-__all__ = ["fig_rider_mass", "fig_time_series", "fig_force", "fig_motion", "fig_slope", "fig_polarization",
-           "crank_cycles", "FIGURES", "declared_figures"]
+__all__ = ["write_figures", "fig_rider_mass", "fig_time_series", "fig_force", "fig_motion", "fig_slope",
+           "fig_polarization", "crank_cycles", "FIGURES", "declared_figures"]
 
 _CELLS = "k = 10, 20, 30 and 40 cells (10 and 40 in the reduced run) at 1.5 bar, flat road, no speed control"
 _PRESSURES = ("hydrogen pressures 1.0 to 3.5 bar (1.0 and 3.5 in the reduced run) at k = 40 cells, flat road, "
@@ -45,8 +47,25 @@ def declared_figures(quick: bool = False) -> dict:
     return dict(FIGURES)
 
 
+def write_figures(res, ps, d: Path) -> tuple[Figure, ...]:
+    """Write every figure of :data:`FIGURES` from the study's results ``res`` into ``d``."""
+    paths = [fig_rider_mass(res.rider.trajectory, res.rider.labels, d / "fig03_rider_mass.png")]
+    for fam, first, what in ((res.cells, 4, "number of cells"), (res.pressure, 7, "hydrogen pressure")):
+        tr, lab, name = fam.trajectory, fam.labels, fam.name  # Figs. 4-6, 7-9: power, force, distance, velocity
+        paths.append(fig_time_series(tr, "stack power [W]", lab, d / f"fig{first:02d}_{name}_power.png",
+                                     f"Fig. {first}: stack power, {what}", "stack power [W]"))
+        paths.append(fig_force(tr, lab, d / f"fig{first + 1:02d}_{name}_force.png",
+                               f"Fig. {first + 1}: propulsion force, {what}"))
+        paths.append(fig_motion(tr, lab, d / f"fig{first + 2:02d}_{name}_motion.png", f"Fig. {first + 2}: {what}"))
+    paths.append(fig_slope(res.slope.trajectory, res.slope.labels, d / "fig10_slope.png"))
+    sp = {k.split(".")[-1]: v for k, v in ps.values("plant.stack.").items()}
+    curves = [pem.polarization_curve({**sp, "fuel_pressure": p}, n=300) for p in (1.0, 3.5)]
+    paths.append(fig_polarization(curves, ["1.0 bar", "3.5 bar"], d / "stack_polarization.png"))
+    return tuple(Figure(p.name, FIGURES[p.name]) for p in paths)
+
+
 def _plt():
-    from ..plot import headless
+    from ...plot import headless
 
     return headless
 

@@ -1,0 +1,23 @@
+"""Hung & Lim (2020): the fuel-cell pedal-assist bicycle, its design sweeps and the slope test, reproduced.
+
+:class:`Hung2020` runs parameter set ``hung2020`` (the reference specification's complete model) through the
+paper's scenarios, each family one case run as one vmapped batch (:mod:`.cases`, by section of the paper),
+compares every number of ``studies/data/hung2020_published.toml`` with the value it names
+(:mod:`.comparison`), checks the published numbers against physics (:mod:`.consistency`), regenerates
+Figs. 3-10 (:mod:`.figures`) and writes ``out_dir/hung2020/``: ``comparison.csv``, the figures and
+``report.md`` (:mod:`.report`), with the reference values of an independent implementation
+(docs/studies/hung2020.md §3) in full runs.
+"""
+
+from __future__ import annotations
+
+from ..base import StudyResult
+from .cases import FULL, QUICK, Setup
+from .study import Family, Hung2020, Results
+
+__all__ = ["Hung2020", "Results", "Family", "Setup", "FULL", "QUICK", "reproduce"]
+
+
+def reproduce(out_dir, quick: bool = False, progress=None) -> StudyResult:
+    """Reproduce the study into ``out_dir/hung2020`` (``quick``: 20 s runs, fewer designs, for tests)."""
+    return Hung2020(quick).reproduce(out_dir, progress)
