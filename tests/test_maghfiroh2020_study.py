@@ -13,7 +13,8 @@ import pytest
 
 from h2loop.studies import get_study
 from h2loop.studies.comparison import COLUMNS
-from h2loop.studies.maghfiroh2020_pareto import pareto_mask
+from h2loop.studies.maghfiroh2020.pareto import pareto_mask
+from h2loop.studies.published import load_published
 
 
 @pytest.fixture(scope="module")
@@ -35,12 +36,12 @@ def test_outputs_written(result):
     with (d / "comparison.csv").open() as f:
         rows = list(csv.reader(f))
     assert tuple(rows[0]) == COLUMNS and len(rows) > 80
-    assert steps and "Pareto" in steps[-1]
+    assert steps and any("Pareto" in s for s in steps)
     assert "does not hold" in (d / "report.md").read_text() or "holds" in (d / "report.md").read_text()
 
 
 def _row(r, quantity):
-    return next(x for x in r["rows"] if x.quantity == quantity)
+    return next(x for x in r.rows if x.quantity == quantity)
 
 
 def test_lqr_gain_and_sample_time(result):
@@ -59,13 +60,21 @@ def test_claims_fuzzy_saves_energy_at_small_ise_cost(result):
     """Oracle: Table 4 / abstract: the fuzzy-PID uses less energy than the PID in every test, ISE within +5 %
     (published +6.48 % at most); the LQR has the lowest ISE (Tables 1-3)."""
     _, r, _ = result
-    m = r["metrics"]
+    m = r.results.metrics
     for test, v in m.items():
-        assert v["fuzzy_pid"]["Energy"] < v["pid"]["Energy"], test
-        assert v["fuzzy_pid"]["ISE"] < 1.05 * v["pid"]["ISE"], test
-        assert v["lqr"]["ISE"] <= min(x["ISE"] for x in v.values()) + 1e-9, test
-    saving = 100 * (1 - m["nl100"]["fuzzy_pid"]["Energy"] / m["nl100"]["pid"]["Energy"])
+        assert v["fuzzy_pid"].energy < v["pid"].energy, test
+        assert v["fuzzy_pid"].ise < 1.05 * v["pid"].ise, test
+        assert v["lqr"].ise <= min(x.ise for x in v.values()) + 1e-9, test
+    saving = 100 * (1 - m["nl100"]["fuzzy_pid"].energy / m["nl100"]["pid"].energy)
     assert 1.0 < saving < 6.0  # published 3.6 % (Table 4)
+
+
+def test_every_published_number_has_its_row(result):
+    """Oracle: studies/data/maghfiroh2020_published.toml: one row per published number, in its order, each with
+    a computed value."""
+    _, r, _ = result
+    assert [x.quantity for x in r.rows] == [p.quantity for p in load_published("maghfiroh2020")]
+    assert all(x.reproduced is not None for x in r.rows)
 
 
 def test_pareto_mask_definition():
@@ -76,16 +85,16 @@ def test_pareto_mask_definition():
 
 
 def test_report_page_shows_every_declared_figure(result, tmp_path):
-    """Oracle: the figures the study declares (``maghfiroh2020_figures.declared_figures(quick=True)``),
+    """Oracle: the figures the study declares (``maghfiroh2020.figures.declared_figures(quick=True)``),
     which are the PNG files it wrote, each decoded by headless chromium in the page (naturalWidth > 0); the
     page's text has no raw Markdown, nan or -0.0 %, and cites only documents of the repository."""
-    from h2loop.studies import maghfiroh2020_figures
     from h2loop.studies.index import write_index
+    from h2loop.studies.maghfiroh2020 import figures
     from page_check import assert_readable, probe
 
     d, r, _ = result
-    declared = maghfiroh2020_figures.declared_figures(quick=True)
-    assert set(declared) == {Path(f).name for f in r["figures"]} == {p.name for p in d.glob("*.png")}
+    declared = figures.declared_figures(quick=True)
+    assert set(declared) == {Path(f).name for f in r.figures} == {p.name for p in d.glob("*.png")}
     seen = probe(write_index(d.parent, {"maghfiroh2020": r}), tmp_path)
     assert_readable(seen, declared)
 
@@ -95,4 +104,5 @@ def test_full_reproduction(tmp_path):
     """Oracle: as the quick run, with the full sweep (PID 900, LQR 400, fuzzy-PID 10,648 designs)."""
     r = get_study("maghfiroh2020").reproduce(tmp_path, quick=False)
     assert (tmp_path / "maghfiroh2020" / "pareto_ise_energy.png").is_file()
-    assert r["metrics"]["var"]["fuzzy_pid"]["Energy"] < r["metrics"]["var"]["pid"]["Energy"]
+    m = r.results.metrics["var"]
+    assert m["fuzzy_pid"].energy < m["pid"].energy

@@ -19,7 +19,9 @@ from .case import Case as Case
 from .case import CaseRun as CaseRun
 from .published import NotComputed as NotComputed
 from .published import Published as Published
+from .report import Comparison as Comparison
 from .report import Figure as Figure
+from .report import Items as Items
 from .report import Paragraph as Paragraph
 from .report import Report as Report
 from .report import Section as Section

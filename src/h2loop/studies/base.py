@@ -18,6 +18,7 @@ from typing import ClassVar
 
 from ..core.parameters import ParameterSet
 from ..io.atomic import write_text
+from ..io.results import write_json
 from ..systems.base import System
 from .case import Case, CaseRun, run_case
 from .comparison import Row, write_comparison
@@ -62,7 +63,8 @@ class Study(abc.ABC):
 
     A concrete study sets :attr:`name` and :attr:`title` and implements :meth:`cases`, :meth:`system`,
     :meth:`analyse`, :meth:`values`, :meth:`figures` and :meth:`report`; :meth:`reproduce` runs them in that
-    order and writes ``comparison.csv``, the figures and ``report.md`` into ``out_dir/<name>``. Published
+    order and writes ``comparison.csv``, the figures, ``report.md`` and (:meth:`summary`) ``summary.json`` into
+    ``out_dir/<name>``. Published
     numbers come from ``studies/data/<name>_published.toml`` (:meth:`published`); every one of them gets a
     row, with "not computed" and the reason when :meth:`values` has none.
 
@@ -156,6 +158,10 @@ class Study(abc.ABC):
     def report(self, results, rows: list[Row], figures: tuple[Figure, ...]) -> Report:
         """The report model."""
 
+    def summary(self, results) -> dict | None:
+        """The numbers written to ``summary.json`` (with the wall time), or None for no such file."""
+        return None
+
     def settings(self, params: ParameterSet | None) -> dict:
         """The run's settings shown on the page (parameter set, solver, mode)."""
         out = {"parameter set": params.name} if params is not None else {}
@@ -165,11 +171,11 @@ class Study(abc.ABC):
         """Run every case and analyse the runs: ``(results, parameter set)``."""
         say = progress or (lambda step: None)
         params = self.parameters()
-        system = self.system(params)
-        runs = {}
+        runs, systems = {}, {}
         for case in self.cases(params):
-            say(case.section or case.name)
-            runs[case.name] = run_case(self.system, params, case, system)
+            if case.section:
+                say(case.section)
+            runs[case.name] = run_case(self.system, params, case, systems)
         return self.analyse(runs, params), params
 
     def reproduce(self, out_dir, progress: Callable[[str], None] | None = None) -> StudyResult:
@@ -185,6 +191,9 @@ class Study(abc.ABC):
         figures = tuple(self.figures(results, folder))
         report = self.report(results, rows, figures)
         write_text(folder / "report.md", to_markdown(report))
+        summary = self.summary(results)
+        if summary is not None:
+            write_json({**summary, "wall time [s]": time.perf_counter() - t0}, folder / "summary.json")
         return StudyResult(self.name, self.title, results, tuple(rows), report, folder, self.quick,
                            self.settings(params), dict(self.causes), time.perf_counter() - t0)
 

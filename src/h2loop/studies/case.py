@@ -10,6 +10,7 @@ vmapped :func:`h2loop.sim.batch` (a case without designs is one :func:`h2loop.si
 from __future__ import annotations
 
 import dataclasses
+import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -36,6 +37,12 @@ class Case:
     designs : tuple of mapping
         Parameter-set overrides, one mapping per design (``{"plant.stack.cells": 30.0}``), applied through the
         system's binding without rebuilding it; empty: one run with the parameter set as it is.
+    overrides : mapping
+        Parameter-set overrides of the whole case, structural ones included (``{"controller.type": "lqr"}``):
+        the system is built from the overridden set (once for all cases with the same overrides).
+    controller_params : pytree, optional
+        Designs that are not parameter-set keys (e.g. gains computed from LQR weights): the first controller's
+        parameters with a leading design axis (:func:`h2loop.sim.stack`); give ``labels`` or none.
     labels : tuple of str
         One label per design, for figures and tables (default: the overrides written out).
     controlled : bool
@@ -50,12 +57,16 @@ class Case:
     scenario: Scenario | str | Path
     designs: tuple[Mapping[str, object], ...] = ()
     labels: tuple[str, ...] = ()
+    overrides: Mapping[str, object] = dataclasses.field(default_factory=dict)
+    controller_params: object = None
     controlled: bool = True
     duration: float | None = None
     section: str = ""
 
     def __post_init__(self):
-        if self.labels and len(self.labels) != len(self.designs):
+        if self.designs and self.controller_params is not None:
+            raise H2loopError(f"case {self.name!r}: give designs or controller_params, not both")
+        if self.labels and self.designs and len(self.labels) != len(self.designs):
             raise H2loopError(f"case {self.name!r}: {len(self.labels)} labels for {len(self.designs)} designs "
                               "(give one label per design)")
         if not self.labels:
@@ -63,19 +74,27 @@ class Case:
             object.__setattr__(self, "labels", labels)
 
     def resolve(self, params: ParameterSet | None) -> tuple[Scenario, ParameterSet | None]:
-        """The case's scenario and parameter set (a scenario file's overrides applied to ``params``)."""
+        """The case's scenario and parameter set (a scenario file's overrides, then :attr:`overrides`, applied
+        to ``params``; ``params`` itself when there are none)."""
         scenario = self.scenario
-        if isinstance(scenario, Scenario):
-            if self.duration is not None:
-                scenario = dataclasses.replace(scenario, duration=self.duration)
-            return scenario, params
-        from ..io import load_scenario
+        if not isinstance(scenario, Scenario):
+            from ..io import load_scenario
 
-        spec = load_scenario(scenario)
-        scenario = spec.scenario
+            spec = load_scenario(scenario)
+            scenario, params = spec.scenario, spec.params
         if self.duration is not None:
             scenario = dataclasses.replace(scenario, duration=self.duration)
-        return scenario, spec.params
+        if self.overrides:
+            if params is None:
+                raise H2loopError(f"case {self.name!r}: overrides {sorted(self.overrides)} need a parameter set")
+            params = params.with_overrides(dict(self.overrides))
+        return scenario, params
+
+    @property
+    def system_key(self) -> tuple:
+        """Cases with equal keys run on the same built system."""
+        scenario = None if isinstance(self.scenario, Scenario) else str(self.scenario)
+        return scenario, tuple(sorted((k, repr(v)) for k, v in self.overrides.items()))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,6 +107,9 @@ class CaseRun:
     trajectory: Trajectory
     plant_params: object = None
     params: ParameterSet | None = None
+    system: System | None = None
+    wall_s: float = 0.0
+    """Wall time of the run, compilation included."""
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -107,25 +129,33 @@ def _stacked(system: System, params: ParameterSet | None, designs, tree: int):
 
 
 def run_case(build: Callable[[ParameterSet | None], System], params: ParameterSet | None, case: Case,
-             system: System | None = None) -> CaseRun:
-    """Run ``case`` on the system ``build(params)``: every design in one :func:`h2loop.sim.batch`.
+             systems: dict | None = None) -> CaseRun:
+    """Run ``case`` on the system ``build`` makes of its parameter set: every design in one
+    :func:`h2loop.sim.batch` (a case without designs: one :func:`h2loop.sim.simulate`).
 
-    ``system``: ``build(params)`` already built (reused unless the case's scenario file sets parameters).
-    Only the parameter trees a design changes are batched: designs of ``plant.*`` keys stack the plant's
-    parameters, designs of ``controller.*`` keys the first controller's.
+    ``systems``: built systems by :attr:`Case.system_key`, shared between the cases of a study (each built
+    system compiles once). Only the parameter trees a design changes are batched: designs of ``plant.*`` keys
+    stack the plant's parameters, designs of ``controller.*`` keys the first controller's.
     """
     from .. import sim
 
-    scenario, case_params = case.resolve(params)
-    if system is None or case_params is not params:
-        system, params = build(case_params), case_params
+    scenario, params = case.resolve(params)
+    systems = {} if systems is None else systems
+    if case.system_key not in systems:
+        systems[case.system_key] = build(params)
+    system = systems[case.system_key]
     ctrls = system.controllers if case.controlled else None
+    t0 = time.perf_counter()
+    if case.controller_params is not None:
+        traj = sim.batch(system.plant, ctrls, scenario, controller_params=case.controller_params)
+        return CaseRun(case, traj, None, params, system, time.perf_counter() - t0)
     if not case.designs:
-        return CaseRun(case, sim.simulate(system.plant, ctrls, scenario), None, params)
+        traj = sim.simulate(system.plant, ctrls, scenario)
+        return CaseRun(case, traj, None, params, system, time.perf_counter() - t0)
     keys = {k for d in case.designs for k in d}
     pp = _stacked(system, params, case.designs, 0) if any(k.startswith("plant.") for k in keys) else None
     cps = _stacked(system, params, case.designs, 1) if any(k.startswith("controller.") for k in keys) else None
     if pp is None and cps is None:
         raise H2loopError(f"case {case.name!r}: designs {sorted(keys)} set no plant.* or controller.* key")
     traj = sim.batch(system.plant, ctrls, scenario, plant_params=pp, controller_params=cps)
-    return CaseRun(case, traj, pp, params)
+    return CaseRun(case, traj, pp, params, system, time.perf_counter() - t0)

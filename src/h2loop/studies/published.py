@@ -12,15 +12,14 @@ Each study keeps its paper's numbers in ``studies/data/<study>_published.toml``,
     cause = "inconsistent"                # optional: why it may not be reproduced (comparison.CAUSES)
     comment = "..."                       # optional: h2loop's note on the row (else the paper's ``note``)
 
-A study computes a :data:`Values` mapping ``(case, metric) -> float | NotComputed``; :func:`compare` pairs every
-published number with its value. A number whose value is missing or :class:`NotComputed` keeps its row, with
-"not computed: <reason>" as its note: no published number is dropped.
+A study computes a :data:`Values` mapping ``(case, metric) -> float | Computed | NotComputed``;
+:func:`compare` pairs every published number with its value. A number whose value is missing or
+:class:`NotComputed` keeps its row, with "not computed: <reason>" as its note: no published number is dropped.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -28,7 +27,7 @@ from pathlib import Path
 from ..core.errors import H2loopError
 from .comparison import Row
 
-__all__ = ["Published", "NotComputed", "Values", "load_published", "compare"]
+__all__ = ["Published", "Computed", "NotComputed", "Values", "load_published", "compare"]
 
 _DATA = Path(__file__).parent / "data"
 _FIELDS = ("quantity", "value", "unit", "source", "case", "metric")
@@ -62,7 +61,15 @@ class NotComputed:
     """Overrides the published number's cause (e.g. "not run" for a design left out of the reduced run)."""
 
 
-Values = Mapping[tuple[str, str], "float | NotComputed | None"]
+@dataclasses.dataclass(frozen=True)
+class Computed:
+    """A computed value with a note that depends on the run (shown instead of the published number's)."""
+
+    value: float
+    note: str
+
+
+Values = Mapping[tuple[str, str], "float | Computed | NotComputed | None"]
 """What a study computed: ``(case, metric) -> value``; None or :class:`NotComputed` when it has no value."""
 
 
@@ -85,7 +92,7 @@ def load_published(study: str, path: Path | None = None) -> tuple[Published, ...
 def _value(v) -> float | None:
     if v is None or isinstance(v, NotComputed):
         return None
-    return float(v)
+    return float(v.value if isinstance(v, Computed) else v)
 
 
 def compare(published, values: Values, extra: Mapping[str, Values] | None = None) -> list[Row]:
@@ -98,12 +105,12 @@ def compare(published, values: Values, extra: Mapping[str, Values] | None = None
     for p in published:
         v = values.get((p.case, p.metric))
         note, cause = p.comment or p.note, p.cause
+        if isinstance(v, Computed):
+            note = v.note or note
         if v is None or isinstance(v, NotComputed):
             why = v.reason if isinstance(v, NotComputed) else f"no value {p.metric!r} of case {p.case!r}"
             note = f"not computed: {why}" + (f"; {note}" if note else "")
             cause = v.cause or cause if isinstance(v, NotComputed) else cause
-        elif not math.isfinite(float(v)):
-            note = "not finite" + (f"; {note}" if note else "")
         cols = tuple((title, _value(vals.get((p.case, p.metric)))) for title, vals in (extra or {}).items())
         rows.append(Row(p.quantity, p.unit, p.value, _value(v), p.source, note, cause, cols))
     return rows

@@ -1,8 +1,8 @@
 """A study's report as data, rendered to ``report.md`` and to its section of the HTML page from one source.
 
 A :class:`Report` holds the study's title, an introduction, the published-versus-reproduced rows
-(:class:`~h2loop.studies.comparison.Row`), the study's own sections (paragraphs of Markdown inline text and
-tables) and its figures with their captions. :func:`to_markdown` writes ``report.md``;
+(:class:`~h2loop.studies.comparison.Row`), the study's own sections (paragraphs of Markdown inline text, lists
+and tables) and its figures with their captions. :func:`to_markdown` writes ``report.md``;
 :func:`to_html` renders the same report for the page, which shows the comparison table and the figures itself
 (coloured, embedded), so nothing is read back from ``report.md``. Inline text (``**bold**``, ``*em*``,
 ```code```) is rendered by markdown-it-py (:func:`h2loop.io.markdown.markdown_to_html`).
@@ -16,7 +16,8 @@ from collections.abc import Callable
 
 from .comparison import Row, markdown_table
 
-__all__ = ["Paragraph", "Table", "Section", "Figure", "Report", "to_markdown", "to_html", "inline_html"]
+__all__ = ["Paragraph", "Items", "Table", "Section", "Comparison", "Figure", "Report", "to_markdown", "to_html",
+           "inline_html"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -27,6 +28,13 @@ class Paragraph:
 
 
 @dataclasses.dataclass(frozen=True)
+class Items:
+    """A bulleted list of Markdown inline items."""
+
+    items: tuple[str, ...]
+
+
+@dataclasses.dataclass(frozen=True)
 class Table:
     """A table of text cells (inline Markdown allowed)."""
 
@@ -34,7 +42,7 @@ class Table:
     rows: tuple[tuple[str, ...], ...]
 
 
-Block = Paragraph | Table
+Block = Paragraph | Items | Table
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,6 +51,16 @@ class Section:
 
     title: str
     blocks: tuple[Block, ...]
+
+
+@dataclasses.dataclass(frozen=True)
+class Comparison:
+    """Where the published-versus-reproduced table stands among the sections, with the text before it (how
+    to read it) and after it; the page shows that text under "Notes on the comparison"."""
+
+    title: str = "Published versus reproduced"
+    before: tuple[Block, ...] = ()
+    after: tuple[Block, ...] = ()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,24 +73,29 @@ class Figure:
 
 @dataclasses.dataclass(frozen=True)
 class Report:
-    """Everything a study's report says.
-
-    ``comparison_notes`` are paragraphs placed under the published-versus-reproduced table (how to read it);
-    ``sections`` follow it, then the figures.
+    """Everything a study's report says: title, introduction, sections, figures, and the published-versus-
+    reproduced ``rows``, shown where a :class:`Comparison` stands among the sections (first when none does).
     """
 
     title: str
     intro: tuple[Block, ...] = ()
     rows: tuple[Row, ...] = ()
-    comparison_notes: tuple[Block, ...] = ()
-    sections: tuple[Section, ...] = ()
+    sections: tuple[Section | Comparison, ...] = ()
     figures: tuple[Figure, ...] = ()
-    comparison_title: str = "Published versus reproduced"
+
+    @property
+    def parts(self) -> tuple[Section | Comparison, ...]:
+        """The sections with the comparison in its place."""
+        if any(isinstance(s, Comparison) for s in self.sections):
+            return self.sections
+        return ((Comparison(),) if self.rows else ()) + self.sections
 
 
 def _block_md(block: Block) -> str:
     if isinstance(block, Paragraph):
         return block.text + "\n"
+    if isinstance(block, Items):
+        return "".join(f"- {i}\n" for i in block.items)
     lines = ["| " + " | ".join(block.header) + " |", "|" + "---|" * len(block.header)]
     lines += ["| " + " | ".join(r) + " |" for r in block.rows]
     return "\n".join(lines) + "\n"
@@ -82,14 +105,14 @@ def to_markdown(report: Report) -> str:
     """``report.md``: title, introduction, the comparison table and its notes, the sections, the figures."""
     parts = [f"# {report.title}\n"]
     parts += [_block_md(b) for b in report.intro]
-    if report.rows or report.comparison_notes:
-        parts.append(f"## {report.comparison_title}\n")
-        if report.rows:
-            parts.append(markdown_table(report.rows))
-        parts += [_block_md(b) for b in report.comparison_notes]
-    for s in report.sections:
+    for s in report.parts:
         parts.append(f"## {s.title}\n")
-        parts += [_block_md(b) for b in s.blocks]
+        if isinstance(s, Comparison):
+            parts += [_block_md(b) for b in s.before]
+            parts += [markdown_table(report.rows)] if report.rows else []
+            parts += [_block_md(b) for b in s.after]
+        else:
+            parts += [_block_md(b) for b in s.blocks]
     if report.figures:
         parts.append("## Figures\n")
         parts += [f"![{f.caption}]({f.file})\n" for f in report.figures]
@@ -109,6 +132,8 @@ def inline_html(text: str) -> str:
 def _block_html(block: Block) -> str:
     if isinstance(block, Paragraph):
         return f"<p>{inline_html(block.text)}</p>"
+    if isinstance(block, Items):
+        return "<ul>" + "".join(f"<li>{inline_html(i)}</li>" for i in block.items) + "</ul>"
     head = "".join(f"<th>{inline_html(h)}</th>" for h in block.header)
     body = "".join("<tr>" + "".join(f"<td>{inline_html(c)}</td>" for c in r) + "</tr>" for r in block.rows)
     return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
@@ -120,10 +145,12 @@ def to_html(report: Report, level: int = 3, figure: Callable[[Figure], str] | No
     itself, so without ``figure`` they are left out)."""
     h = f"h{level}"
     parts = [_block_html(b) for b in report.intro]
-    if report.comparison_notes:
-        parts.append(f"<{h}>Notes on the comparison</{h}>")
-        parts += [_block_html(b) for b in report.comparison_notes]
-    for s in report.sections:
+    for s in report.parts:
+        if isinstance(s, Comparison):
+            if s.before or s.after:
+                parts.append(f"<{h}>Notes on the comparison</{h}>")
+                parts += [_block_html(b) for b in (*s.before, *s.after)]
+            continue
         parts.append(f"<{h}>{html.escape(s.title)}</{h}>")
         parts += [_block_html(b) for b in s.blocks]
     if figure is not None and report.figures:

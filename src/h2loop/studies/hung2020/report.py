@@ -37,4 +37,4 @@ def build(study, res, rows, figures, published) -> Report:
     sections = [_reference(res)] if not study.quick else []
     text, _ = consistency.findings(published, res.params, res.contrast())
     sections.append(Section("Physical consistency of the published numbers", tuple(Paragraph(t) for t in text)))
-    return Report(study.title, tuple(intro), tuple(rows), (), tuple(sections), tuple(figures))
+    return Report(study.title, tuple(intro), tuple(rows), tuple(sections), tuple(figures))

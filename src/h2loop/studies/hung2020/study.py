@@ -81,9 +81,10 @@ class Hung2020(Study):
         return bike.build(params)
 
     def analyse(self, runs, params) -> Results:
-        plant, fams = self.system(params).plant, {}
+        fams = {}
         for name, run in runs.items():
-            traj = bike.with_outputs(run.trajectory, plant, run.plant_params)  # the engine logs states, V_s only
+            # the engine logs states and V_s only; the other outputs from the logged samples
+            traj = bike.with_outputs(run.trajectory, run.system.plant, run.plant_params)
             m = bike.metrics(traj.columns, self.setup.windows, self.setup.flat_max_window)
             fams[name] = Family(name, traj, run.labels, m)
         return Results(self.setup, params, **fams)

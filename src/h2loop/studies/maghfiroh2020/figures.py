@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..systems.conveyor import REFERENCE
+from ...systems.conveyor import REFERENCE
+from ..report import Figure
+from . import pareto
 
-__all__ = ["figure_profiles", "FIGURES", "declared_figures"]
+__all__ = ["write_figures", "figure_profiles", "FIGURES", "declared_figures"]
 
 NAMES = {"pid": "PID", "fuzzy_pid": "Hybrid fuzzy-PID", "lqr": "LQR"}
 TITLES = {"nl100": "no-load 100 rpm", "nl200": "no-load 200 rpm", "ld100": "loaded 100 rpm",
@@ -34,7 +36,7 @@ def declared_figures(quick: bool = False) -> dict:
 
 def figure_profiles(trajs, tests, title, path):
     """Speed, cumulative energy and cumulative ISE profiles (the layout of the paper's Fig. 5-7)."""
-    from ..plot import headless as plt
+    from ...plot import headless as plt
 
     fig, axes = plt.subplots(len(tests), 3, figsize=(12, 3.2 * len(tests)), squeeze=False)
     for row, test in zip(axes, tests, strict=False):
@@ -59,3 +61,14 @@ def figure_profiles(trajs, tests, title, path):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def write_figures(res, d) -> tuple[Figure, ...]:
+    """Figs. 5-7 and the Pareto figure of the study's :class:`~.study.Results` ``res``, written into ``d``."""
+    trajs = res.trajectories
+    paths = [figure_profiles(trajs, ["nl100", "nl200"], "Fig. 5: no-load test", d / "fig5_noload.png"),
+             figure_profiles(trajs, ["ld100", "ld200"], "Fig. 6: loaded test", d / "fig6_loaded.png"),
+             figure_profiles(trajs, ["var"], "Fig. 7: speed variation", d / "fig7_speed_variation.png")]
+    points = {k: (m.energy, m.ise) for k, m in res.metrics["var"].items()}
+    paths.append(pareto.plot_front(res.fronts, points, d / "pareto_ise_energy.png"))
+    return tuple(Figure(p.name, FIGURES[p.name]) for p in paths)

@@ -1,7 +1,7 @@
 """Beyond seed 001: the ISE-versus-energy trade-off of the three controller families on the speed-variation
 test.
 
-Designs (each one vmapped batch through :func:`h2loop.sim.batch`):
+Designs (each family one case of the study, its designs one vmapped batch through :func:`h2loop.sim.batch`):
 
 - PID (parallel): a grid over ``Kp × Ki`` at the published ``Kd``;
 - LQR: ``dlqr`` of eq. (1) with ``Q = diag(q1, q2)``, ``R = 1`` over a log grid, feed-forward ``N_r`` of eq.
@@ -14,17 +14,17 @@ lower energy and lower ISE) is marked in the figure.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
-import time
 
 import jax.numpy as jnp
 import numpy as np
 
-from ..controllers.lqr import dlqr, tracking_gain
-from ..models.conveyor import IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C
-from ..sim import batch, stack
+from ...controllers.lqr import dlqr, tracking_gain
+from ...models.conveyor import IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C
+from ...sim import stack
 
-__all__ = ["sweep", "pareto_mask", "plot_front", "fuzzy_designs"]
+__all__ = ["Front", "front", "pareto_mask", "plot_front", "pid_designs", "lqr_designs", "fuzzy_designs"]
 
 
 def pareto_mask(energy, ise) -> np.ndarray:
@@ -40,11 +40,26 @@ def pareto_mask(energy, ise) -> np.ndarray:
     return mask
 
 
-def _metrics(traj, reference):
+@dataclasses.dataclass(frozen=True)
+class Front:
+    """One family's designs on the speed-variation test: energy [J], ISE [rpm² s] and status per design, the
+    number of designs and the wall time of their batch (compilation included)."""
+
+    energy: np.ndarray
+    ise: np.ndarray
+    status: np.ndarray
+    designs: int
+    wall_s: float
+
+
+def front(run, reference: str) -> Front:
+    """The :class:`Front` of a case run of the sweep (trapezoidal ∫e² dt per design)."""
+    traj = run.trajectory
     e = traj[reference] - traj["speed [rpm]"]
     t = traj.t[0]
     ise = np.sum(0.5 * (e[:, 1:] ** 2 + e[:, :-1] ** 2) * np.diff(t), axis=1)
-    return traj["energy [J]"][:, -1] - traj["energy [J]"][:, 0], ise, np.asarray(traj.status)
+    energy = traj["energy [J]"][:, -1] - traj["energy [J]"][:, 0]
+    return Front(energy, ise, np.asarray(traj.status), len(run.labels), run.wall_s)
 
 
 def fuzzy_designs(base: dict, n_side: int):
@@ -59,46 +74,34 @@ def fuzzy_designs(base: dict, n_side: int):
     return p, grid
 
 
-def sweep(systems, scenario, reference, n_pid=8, n_lqr=8, n_fuzzy=6) -> dict:
-    """Energy and ISE of every design of each family; ``systems`` maps pid/lqr/fuzzy_pid to built systems."""
-    out = {}
-    s = systems["pid"]
-    c = s.controllers[0]
-    grid = list(itertools.product(np.linspace(0.05, 1.0, n_pid), np.linspace(0.05, 1.0, n_pid)))
-    designs = stack([dict(c.params, kp=jnp.asarray(kp), ki=jnp.asarray(ki)) for kp, ki in grid])
-    t0 = time.perf_counter()
-    out["pid"] = (*_metrics(batch(s.plant, s.controllers, scenario, controller_params=designs), reference),
-                  grid, time.perf_counter() - t0)
+def pid_designs(base: dict, n_side: int):
+    """``n_side²`` PID parameter sets over Kp × Ki at the published Kd (a stacked pytree) and the grid."""
+    grid = list(itertools.product(np.linspace(0.05, 1.0, n_side), np.linspace(0.05, 1.0, n_side)))
+    return stack([dict(base, kp=jnp.asarray(kp), ki=jnp.asarray(ki)) for kp, ki in grid]), grid
 
-    s = systems["lqr"]
-    c = s.controllers[0]
-    grid = list(itertools.product(np.geomspace(1e-4, 1e2, n_lqr), np.geomspace(1e-4, 1e2, n_lqr)))
+
+def lqr_designs(base: dict, n_side: int):
+    """``n_side²`` LQR designs: ``dlqr`` of eq. (1) with Q = diag(q1, q2), R = 1, and the feed-forward N_r."""
+    grid = list(itertools.product(np.geomspace(1e-4, 1e2, n_side), np.geomspace(1e-4, 1e2, n_side)))
     designs = []
     for q1, q2 in grid:
         K, _, _ = dlqr(IDENTIFIED_A, IDENTIFIED_B, np.diag([q1, q2]), [[1.0]])
         nr = tracking_gain(IDENTIFIED_A, IDENTIFIED_B, IDENTIFIED_C, K)
-        designs.append(dict(c.params, K=jnp.asarray(K[0]), nr=jnp.asarray(nr)))
-    t0 = time.perf_counter()
-    out["lqr"] = (*_metrics(batch(s.plant, s.controllers, scenario, controller_params=stack(designs)),
-                            reference), grid, time.perf_counter() - t0)
-
-    s = systems["fuzzy_pid"]
-    p, grid = fuzzy_designs(s.controllers[0].params, n_fuzzy)
-    t0 = time.perf_counter()
-    out["fuzzy_pid"] = (*_metrics(batch(s.plant, s.controllers, scenario, controller_params=p), reference),
-                        grid, time.perf_counter() - t0)
-    return out
+        designs.append(dict(base, K=jnp.asarray(K[0]), nr=jnp.asarray(nr)))
+    return stack(designs), grid
 
 
 def plot_front(result: dict, published_points: dict, path):
-    """Scatter of all designs per family, the joint Pareto front, and the shipped designs."""
-    from ..plot import headless as plt
+    """Scatter of all designs per family (:class:`Front` by family), the joint Pareto front, and the shipped
+    designs."""
+    from ...plot import headless as plt
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     colors = {"pid": "tab:blue", "lqr": "tab:green", "fuzzy_pid": "tab:orange"}
     labels = {"pid": "PID (Kp × Ki)", "lqr": "LQR (q1 × q2, R = 1)", "fuzzy_pid": "fuzzy-PID (scalings)"}
     allE, allI = [], []
-    for k, (E, I, st, _grid, _wall) in result.items():
+    for k, f in result.items():
+        E, I, st = f.energy, f.ise, f.status
         ok = (st == 0) & np.isfinite(E) & np.isfinite(I)
         ax.scatter(E[ok], I[ok], s=6, alpha=0.35, color=colors[k], label=labels[k])
         allE.append(E[ok])
