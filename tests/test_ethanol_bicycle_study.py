@@ -14,21 +14,19 @@ import pytest
 
 from h2loop.studies import STUDIES
 from h2loop.studies import ethanol_bicycle as study
-from h2loop.studies.comparison import load_published
+from h2loop.studies.published import load_published
 
 
 @pytest.fixture(scope="module")
 def result(tmp_path_factory):
     out = tmp_path_factory.mktemp("chain_study")
     steps = []
-    r = study.reproduce(out, quick=True, progress=steps.append)
-    r["steps"], r["dir"] = steps, out / "ethanol_bicycle"
-    return r
+    return study.reproduce(out, quick=True, progress=steps.append), steps
 
 
 def test_registered_and_writes_its_files(result):
     assert "ethanol_bicycle" in STUDIES
-    d = result["dir"]
+    d = result[0].folder
     for name in ["summary.json", "comparison.csv", "report.md", *study.declared_figures(quick=True)]:
         assert (d / name).is_file(), name
     assert (d / "comparison.csv").read_text().startswith("quantity,unit,published,reproduced,rel_error,source,note")
@@ -36,7 +34,7 @@ def test_registered_and_writes_its_files(result):
 
 
 def test_summary_numbers(result):
-    s = json.loads((result["dir"] / "summary.json").read_text())
+    s = json.loads((result[0].folder / "summary.json").read_text())
     for key in ("ethanol per km [g/km]", "system efficiency [-]", "minimum buffer volume [L]",
                 "worst anode CO [ppm]", "simulation wall time [s]", "ride cost ratio [-]"):
         assert key in s, key
@@ -47,7 +45,7 @@ def test_summary_numbers(result):
 
 
 def test_sweep_minimum_volume_from_the_datasets(result):
-    d, q = result["dir"], study.QUICK
+    d, q = result[0].folder, study.QUICK
     best = None
     n = 0
     for slug in ("table3", "simc", "optimised"):
@@ -70,15 +68,17 @@ def test_sweep_minimum_volume_from_the_datasets(result):
 
 
 def test_reference_rows(result):
-    with (result["dir"] / "comparison.csv").open() as f:
+    with (result[0].folder / "comparison.csv").open() as f:
         rows = {r["quantity"]: r for r in csv.DictReader(f)}
-    pub = load_published("ethanol_bicycle")
+    pub = {p.key: {"quantity": p.quantity, "value": p.value} for p in load_published("ethanol_bicycle")}
     assert len(rows) == len(pub)
     for key, tol in (("init_z_e", 2e-6), ("init_p_h2", 2e-5), ("coupling_p_b_240", 1e-6),
                      ("stair_min_p_b", 5e-4), ("stair_derate_time", 0.0)):
         r = rows[pub[key]["quantity"]]
         assert float(r["reproduced"]) == pytest.approx(pub[key]["value"], rel=tol, abs=1e-12), key
     assert np.isnan(float(rows[pub["stair_ethanol"]["quantity"]]["rel_error"] or "nan"))  # not run in quick mode
+    assert rows[pub["stair_ethanol"]["quantity"]]["note"].startswith("not computed: the reference values are at 3600 s")
+    assert rows[pub["flat_ethanol"]["quantity"]]["note"].startswith("not computed: the flat ride is not run")
 
 
 def test_report_page_section(result, tmp_path):
@@ -87,7 +87,7 @@ def test_report_page_section(result, tmp_path):
     from h2loop.studies.index import write_index
     from page_check import assert_readable, probe
 
-    index = write_index(result["dir"].parent, {"ethanol_bicycle": result})
+    index = write_index(result[0].folder.parent, {"ethanol_bicycle": result[0]})
     page = index.read_text()
     assert '<section id="ethanol_bicycle">' in page and '<table class="comparison">' in page
     assert page.count("data:image/png;base64,") >= len(study.declared_figures(quick=True))

@@ -26,6 +26,8 @@ from .report import Paragraph as Paragraph
 from .report import Report as Report
 from .report import Section as Section
 from .report import Table as Table
+from .sweep_case import Computation as Computation
+from .sweep_case import SweepCase as SweepCase
 
 STUDIES = {
     "hung2020": "h2loop.studies.hung2020",

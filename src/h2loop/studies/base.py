@@ -20,10 +20,11 @@ from ..core.parameters import ParameterSet
 from ..io.atomic import write_text
 from ..io.results import write_json
 from ..systems.base import System
-from .case import Case, CaseRun, run_case
+from .case import Case, run_case
 from .comparison import Row, write_comparison
 from .published import Published, Values, compare, load_published
 from .report import Figure, Report, to_markdown
+from .sweep_case import Computation, SweepCase, run_computation, run_sweep_case
 
 __all__ = ["Study", "StudyResult"]
 
@@ -61,11 +62,11 @@ class StudyResult:
 class Study(abc.ABC):
     """A paper (or one of h2loop's own studies) as code: cases, results, comparison, report.
 
-    A concrete study sets :attr:`name` and :attr:`title` and implements :meth:`cases`, :meth:`system`,
-    :meth:`analyse`, :meth:`values`, :meth:`figures` and :meth:`report`; :meth:`reproduce` runs them in that
-    order and writes ``comparison.csv``, the figures, ``report.md`` and (:meth:`summary`) ``summary.json`` into
-    ``out_dir/<name>``. Published
-    numbers come from ``studies/data/<name>_published.toml`` (:meth:`published`); every one of them gets a
+    A concrete study sets :attr:`name` and :attr:`title` and implements :meth:`cases`, :meth:`analyse`,
+    :meth:`values`, :meth:`figures` and :meth:`report` (and :meth:`system` where the parameter set's own system
+    is not the one); :meth:`reproduce` runs them in that order and writes ``comparison.csv``, the figures,
+    ``report.md`` and (:meth:`summary`) ``summary.json`` into ``out_dir/<name>``. Published numbers come from
+    ``studies/data/<name>_published.toml`` (:meth:`published`); every one of them gets a
     row, with "not computed" and the reason when :meth:`values` has none.
 
     Parameters
@@ -135,16 +136,22 @@ class Study(abc.ABC):
         return load_published(self.name)
 
     @abc.abstractmethod
-    def cases(self, params: ParameterSet | None) -> tuple[Case, ...]:
-        """The families of runs, in the order they run (depends on :attr:`quick`)."""
+    def cases(self, params: ParameterSet | None) -> tuple[Case | SweepCase | Computation, ...]:
+        """The families of runs, in the order they run (depends on :attr:`quick`): batches (:class:`Case`),
+        sweeps (:class:`~h2loop.studies.sweep_case.SweepCase`) and computations that run simulations of their
+        own (:class:`~h2loop.studies.sweep_case.Computation`, e.g. an optimisation); a later one may read the
+        runs of earlier ones."""
 
-    @abc.abstractmethod
     def system(self, params: ParameterSet | None) -> System:
-        """The system the cases run on, built from ``params``."""
+        """The system the cases run on, built from ``params`` (default: the system the parameter set names)."""
+        from ..systems import builder
+
+        return builder(params)(params)
 
     @abc.abstractmethod
-    def analyse(self, runs: Mapping[str, CaseRun], params: ParameterSet | None) -> object:
-        """The study's typed results from the runs by case name."""
+    def analyse(self, runs: Mapping[str, object], params: ParameterSet | None) -> object:
+        """The study's typed results from the runs by case name (:class:`CaseRun`, ``SweepRun`` or a
+        computation's result)."""
 
     @abc.abstractmethod
     def values(self, results, params: ParameterSet | None) -> Values:
@@ -167,15 +174,21 @@ class Study(abc.ABC):
         out = {"parameter set": params.name} if params is not None else {}
         return {**out, "mode": "quick" if self.quick else "full"}
 
-    def run(self, progress: Callable[[str], None] | None = None) -> tuple[object, ParameterSet | None]:
-        """Run every case and analyse the runs: ``(results, parameter set)``."""
+    def run(self, folder: Path, progress: Callable[[str], None] | None = None) -> tuple[object, ParameterSet | None]:
+        """Run every case in order (sweeps write into ``folder``) and analyse the runs: ``(results, parameter
+        set)``."""
         say = progress or (lambda step: None)
         params = self.parameters()
         runs, systems = {}, {}
         for case in self.cases(params):
             if case.section:
                 say(case.section)
-            runs[case.name] = run_case(self.system, params, case, systems)
+            if isinstance(case, SweepCase):
+                runs[case.name] = run_sweep_case(case, folder, runs)
+            elif isinstance(case, Computation):
+                runs[case.name] = run_computation(case, runs, params)
+            else:
+                runs[case.name] = run_case(self.system, params, case, systems)
         return self.analyse(runs, params), params
 
     def reproduce(self, out_dir, progress: Callable[[str], None] | None = None) -> StudyResult:
@@ -183,7 +196,7 @@ class Study(abc.ABC):
         t0 = time.perf_counter()
         folder = Path(out_dir) / self.name
         folder.mkdir(parents=True, exist_ok=True)
-        results, params = self.run(progress)
+        results, params = self.run(folder, progress)
         if progress is not None:
             progress("comparison, figures and report")
         rows = self.compare(results, params)

@@ -40,6 +40,10 @@ class Case:
     overrides : mapping
         Parameter-set overrides of the whole case, structural ones included (``{"controller.type": "lqr"}``):
         the system is built from the overridden set (once for all cases with the same overrides).
+    parameter_set : str
+        Another registered parameter set the case runs with instead of the study's (the overrides apply to it).
+    warm : bool
+        Run twice and keep the second run, so that its wall and CPU time leave compilation out.
     controller_params : pytree, optional
         Designs that are not parameter-set keys (e.g. gains computed from LQR weights): the first controller's
         parameters with a leading design axis (:func:`h2loop.sim.stack`); give ``labels`` or none.
@@ -59,6 +63,8 @@ class Case:
     labels: tuple[str, ...] = ()
     overrides: Mapping[str, object] = dataclasses.field(default_factory=dict)
     controller_params: object = None
+    parameter_set: str = ""
+    warm: bool = False
     controlled: bool = True
     duration: float | None = None
     section: str = ""
@@ -77,6 +83,10 @@ class Case:
         """The case's scenario and parameter set (a scenario file's overrides, then :attr:`overrides`, applied
         to ``params``; ``params`` itself when there are none)."""
         scenario = self.scenario
+        if self.parameter_set:
+            from .. import params as registry
+
+            params = registry.load(self.parameter_set)
         if not isinstance(scenario, Scenario):
             from ..io import load_scenario
 
@@ -94,7 +104,7 @@ class Case:
     def system_key(self) -> tuple:
         """Cases with equal keys run on the same built system."""
         scenario = None if isinstance(self.scenario, Scenario) else str(self.scenario)
-        return scenario, tuple(sorted((k, repr(v)) for k, v in self.overrides.items()))
+        return self.parameter_set, scenario, tuple(sorted((k, repr(v)) for k, v in self.overrides.items()))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,7 +119,9 @@ class CaseRun:
     params: ParameterSet | None = None
     system: System | None = None
     wall_s: float = 0.0
-    """Wall time of the run, compilation included."""
+    """Wall time of the run, compilation included unless the case is :attr:`Case.warm`."""
+    cpu_s: float = 0.0
+    """CPU time of the run (process time), likewise."""
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -145,17 +157,23 @@ def run_case(build: Callable[[ParameterSet | None], System], params: ParameterSe
         systems[case.system_key] = build(params)
     system = systems[case.system_key]
     ctrls = system.controllers if case.controlled else None
-    t0 = time.perf_counter()
+    pp = cps = None
     if case.controller_params is not None:
-        traj = sim.batch(system.plant, ctrls, scenario, controller_params=case.controller_params)
-        return CaseRun(case, traj, None, params, system, time.perf_counter() - t0)
-    if not case.designs:
-        traj = sim.simulate(system.plant, ctrls, scenario)
-        return CaseRun(case, traj, None, params, system, time.perf_counter() - t0)
-    keys = {k for d in case.designs for k in d}
-    pp = _stacked(system, params, case.designs, 0) if any(k.startswith("plant.") for k in keys) else None
-    cps = _stacked(system, params, case.designs, 1) if any(k.startswith("controller.") for k in keys) else None
-    if pp is None and cps is None:
-        raise H2loopError(f"case {case.name!r}: designs {sorted(keys)} set no plant.* or controller.* key")
-    traj = sim.batch(system.plant, ctrls, scenario, plant_params=pp, controller_params=cps)
-    return CaseRun(case, traj, pp, params, system, time.perf_counter() - t0)
+        cps = case.controller_params
+    elif case.designs:
+        keys = {k for d in case.designs for k in d}
+        pp = _stacked(system, params, case.designs, 0) if any(k.startswith("plant.") for k in keys) else None
+        cps = _stacked(system, params, case.designs, 1) if any(k.startswith("controller.") for k in keys) else None
+        if pp is None and cps is None:
+            raise H2loopError(f"case {case.name!r}: designs {sorted(keys)} set no plant.* or controller.* key")
+
+    def once():
+        if pp is None and cps is None:
+            return sim.simulate(system.plant, ctrls, scenario)
+        return sim.batch(system.plant, ctrls, scenario, plant_params=pp, controller_params=cps)
+
+    if case.warm:
+        once()
+    t0, c0 = time.perf_counter(), time.process_time()
+    traj = once()
+    return CaseRun(case, traj, pp, params, system, time.perf_counter() - t0, time.process_time() - c0)

@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.atomic import write_text
-from ..sweep.dataset import read_results
-from ..sweep.driver import run_sweep
-from ..sweep.spec import load_sweep
-from .ethanol_bicycle_runs import TUNING_KEYS
+from ...sweep.dataset import read_results
+from ..sweep_case import SweepCase
+from .rides import TUNING_KEYS
 
-__all__ = ["run_buffer_sweeps", "minimum_volume", "METRICS", "SCENARIO"]
+__all__ = ["sweep_case", "table", "minimum_volume", "slug", "METRICS", "SCENARIO", "SCENARIO_FILE"]
+
+SCENARIO_FILE = "ethanol_bicycle_scenario.toml"
 
 SCENARIO = ('# The chain ride of the study (as scenarios/ethanol_bicycle.toml): the staircase, its tick scheme\n'
             'params = "ethanol_bicycle"\ndescription = "Ethanol-to-wheel chain on the staircase"\n\n'
@@ -41,30 +41,36 @@ def _sweep_text(scenario: Path, gains, duration, volumes, setpoints, chunk) -> s
             f'[vary."controller.buffer.pressure_setpoint"]\nvalues = [{sps}]\n\n[keep]\nmetrics = [{metrics}]\n')
 
 
-def run_buffer_sweeps(d: Path, tunings: dict, duration, volumes, setpoints, say) -> dict:
-    """Run one sweep per tuning into ``d/sweep_<name>``; return ``{tuning: table}`` of the results.
+def slug(tuning: str) -> str:
+    """The tuning's name in file names (``Table 3`` → ``table3``)."""
+    return tuning.lower().replace(" ", "")
 
-    A table holds ``volume [L]``, ``setpoint [bar]`` and one array per metric of :data:`METRICS`, over the
-    designs in grid order (volume major).
-    """
-    out = {}
-    chunk = len(volumes) * len(setpoints)
-    chunk = chunk if chunk <= 64 else int(np.ceil(chunk / np.ceil(chunk / 64)))
-    scenario = write_text(d / "ethanol_bicycle_scenario.toml", SCENARIO)
-    for name, gains in tunings.items():
-        slug = name.lower().replace(" ", "")
-        path = write_text(d / f"sweep_{slug}.toml", _sweep_text(scenario, gains, duration, volumes,
-                                                                   setpoints, chunk))
-        say(f"buffer sweep, {name} tuning ({len(volumes) * len(setpoints)} designs of {duration:g} s)")
-        report = run_sweep(load_sweep(path), d / f"sweep_{slug}", progress=False, replace=True)
-        df = read_results(d / f"sweep_{slug}").sort_values(["plant.buffer.volume",
-                                                           "controller.buffer.pressure_setpoint"])
-        table = {"volume [L]": 1000.0 * df["plant.buffer.volume"].to_numpy(),
-                 "setpoint [bar]": df["controller.buffer.pressure_setpoint"].to_numpy(),
-                 "status": df["status"].to_numpy(), "wall [s]": report.wall_s}
-        for m in METRICS:
-            table[m] = df[f"metric:{m}"].to_numpy(dtype=float) if f"metric:{m}" in df else np.full(len(df), np.nan)
-        out[name] = table
+
+def sweep_case(tuning: str, gains, setup) -> SweepCase:
+    """The sweep of ``tuning`` (its gains: a list, or a function of the runs so far) over ``setup``'s volumes
+    and set-points, as a case of the study: ``sweep_<slug>.toml`` beside the scenario, results in
+    ``sweep_<slug>/``."""
+    n = len(setup.volumes) * len(setup.setpoints)
+    chunk = n if n <= 64 else int(np.ceil(n / np.ceil(n / 64)))
+
+    def files(runs):
+        g = gains(runs) if callable(gains) else gains
+        return {SCENARIO_FILE: SCENARIO, f"sweep_{slug(tuning)}.toml": _sweep_text(
+            Path(SCENARIO_FILE), g, setup.sweep_duration, setup.volumes, setup.setpoints, chunk)}
+
+    return SweepCase(f"sweep {tuning}", files, f"sweep_{slug(tuning)}.toml", f"sweep_{slug(tuning)}",
+                     f"buffer sweep, {tuning} tuning ({n} designs of {setup.sweep_duration:g} s)")
+
+
+def table(run) -> dict:
+    """The designs of a sweep's run in grid order (volume major): ``volume [L]``, ``setpoint [bar]``,
+    ``status``, ``wall [s]`` and one array per metric of :data:`METRICS`."""
+    df = read_results(run.folder).sort_values(["plant.buffer.volume", "controller.buffer.pressure_setpoint"])
+    out = {"volume [L]": 1000.0 * df["plant.buffer.volume"].to_numpy(),
+           "setpoint [bar]": df["controller.buffer.pressure_setpoint"].to_numpy(),
+           "status": df["status"].to_numpy(), "wall [s]": run.report.wall_s}
+    for m in METRICS:
+        out[m] = df[f"metric:{m}"].to_numpy(dtype=float) if f"metric:{m}" in df else np.full(len(df), np.nan)
     return out
 
 

@@ -6,9 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .hung2020.figures import _plt, _save
+from ..hung2020.figures import _plt, _save
+from ..report import Figure
 
-__all__ = ["FIGURES", "fig_ride", "fig_co", "fig_buffer_map", "dry_ppm"]
+__all__ = ["write_figures", "FIGURES", "fig_ride", "fig_co", "fig_buffer_map", "dry_ppm"]
 
 FIGURES = {
     "chain_ride.png": "The chain on the staircase: (a) buffer pressure with its set-point and the derate band "
@@ -94,3 +95,13 @@ def fig_buffer_map(tables: dict, path) -> Path:
     fig.colorbar(sc, ax=axes[0].tolist(), label="lowest buffer pressure [bar]")
     fig.suptitle("Buffer-size map (circles: the assist derate never acts)")
     return _save(fig, path)
+
+
+def write_figures(res, d: Path) -> tuple[Figure, ...]:
+    """The ride, the CO along the chain and the buffer map of the study's :class:`~.study.Results` ``res``."""
+    c, ps = res.stair.trajectory.columns, res.params
+    paths = [fig_ride(c, ps["controller.buffer.pressure_setpoint"], ps["controller.pas.derate_pressures"],
+                      d / "chain_ride.png"),
+             fig_co(c, ps["plant.stack.co_tolerance"], d / "chain_co.png"),
+             fig_buffer_map(res.sweep, d / "chain_buffer_map.png")]
+    return tuple(Figure(p.name, FIGURES[p.name]) for p in paths)
