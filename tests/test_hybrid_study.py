@@ -14,8 +14,8 @@ import pytest
 
 from h2loop.cli.main import main
 from h2loop.studies import get_study
-from h2loop.studies.hybrid_bicycle_analysis import CAP, CELLS, M, answer, pareto_front
-from h2loop.studies.hybrid_bicycle_runs import EMS, GRIDS, QUICK_EMS, ROUTES, _scenario_text, _sweep_text
+from h2loop.studies.hybrid_bicycle.analysis import CAP, CELLS, M, answer, pareto_front
+from h2loop.studies.hybrid_bicycle.cases import EMS, GRIDS, QUICK_EMS, ROUTES, _scenario_text, _sweep_text
 from h2loop.sweep import load_sweep
 from h2loop.sweep.designs import designs
 

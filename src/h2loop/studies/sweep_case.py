@@ -74,6 +74,7 @@ def run_sweep_case(case: SweepCase, folder: Path, runs: Mapping[str, object]) ->
 
     files = case.files(runs) if callable(case.files) else case.files
     for name, text in files.items():
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
         write_text(folder / name, text)
     out = folder / (case.folder or case.name)
     t0 = time.perf_counter()

@@ -49,7 +49,7 @@ def pareto_front(df: pd.DataFrame, metric: str = "SOC-corrected hydrogen [g/km]"
 
 def answer(df: pd.DataFrame, base: dict, route: str = "R1") -> dict:
     """The smallest stack that rides ``route`` with a battery (and how: energy manager, capacity, H2/km)
-    against the smallest stack-only bike that rides it (``base``: :func:`~.hybrid_bicycle_runs.baseline`)."""
+    against the smallest stack-only bike that rides it (``base``: :func:`~.cases.baseline`)."""
     d = df[(df["route"] == route) & df["rides"]]
     only = sorted(k for k, v in base.items() if v["ride feasible"])
     out = {"route": route, "stack-only smallest cells": only[0] if only else None,

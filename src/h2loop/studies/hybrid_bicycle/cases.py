@@ -1,34 +1,31 @@
-"""The hybrid study's runs: its sweeps (written as sweep files, run by :func:`h2loop.sweep.run_sweep`) and the
+"""The hybrid study's cases: its sweeps (written as sweep files, run by :func:`h2loop.sweep.run_sweep`) and the
 stack-only baseline (hybrid.md §8).
 
 Every energy manager and route is one sweep of stack cells × battery capacity: the strategy and the route
 change what is built (structural keys), the cells and the capacity are numbers of the built system (one
-compilation per sweep). The sweep and scenario files are written into ``OUT/sweeps`` so that any of them can be
-re-run with ``h2loop sweep``. The baseline is the stack-only e-bike (parameter set ``hung2020`` at the hybrid
-set's stack values, PI speed control at 10.19 m/s) on the same route by distance.
+compilation per sweep). The sweep and scenario files are written into ``sweeps/`` of the study's folder, so
+that any of them can be re-run with ``h2loop sweep``. The baseline is the stack-only e-bike (parameter set
+``hung2020`` at the hybrid set's stack values, PI speed control at 10.19 m/s) on the same route by distance, a
+computation of the study (one batch over the stack sizes).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import time
-from pathlib import Path
 
 import numpy as np
 
-from .. import params as registry
-from ..controllers.route import RouteSchedule
-from ..core.scenario import Scenario, SolverOptions
-from ..io.atomic import write_text
-from ..io.route_file import reference_route
-from ..sim import batch, stack
-from ..sweep import load_sweep, run_sweep
-from ..sweep.dataset import load_results
-from ..systems.bicycle import build as build_bicycle
-from ..systems.bicycle import with_outputs
-from ..systems.hybrid_metrics import H2_MOLAR_MASS
+from ... import params as registry
+from ...controllers.route import RouteSchedule
+from ...core.scenario import Scenario, SolverOptions
+from ...io.route_file import reference_route
+from ...sim import batch, stack
+from ...systems.bicycle import build as build_bicycle
+from ...systems.bicycle import with_outputs
+from ...systems.hybrid_metrics import H2_MOLAR_MASS
+from ..sweep_case import Computation, SweepCase
 
-__all__ = ["EMS", "QUICK_EMS", "ROUTES", "GRIDS", "run_sweeps", "baseline", "baselines"]
+__all__ = ["EMS", "QUICK_EMS", "ROUTES", "GRIDS", "cases", "sweep_cases", "baseline"]
 
 EMS = ("thermostat", "follower", "fuzzy", "ecms")
 ROUTES = {  # name: (reference route, laps, t_max [s])  (hybrid.md §6.4)
@@ -73,32 +70,28 @@ def _sweep_text(route: str, ems: str, quick: bool) -> str:
             f"[keep]\nmetrics = [{keep}]\n")
 
 
-def run_sweeps(out: Path, quick: bool, say) -> tuple[dict, dict]:
-    """Run every (route, energy manager) sweep into ``out/sweeps``; return ``(frames, info)``.
-
-    ``frames[(route, ems)]`` is the results frame (one row per design); ``info`` the design counts and wall times.
-    """
-    folder = out / "sweeps"
-    folder.mkdir(parents=True, exist_ok=True)
-    frames, info = {}, {}
+def sweep_cases(quick: bool) -> tuple[SweepCase, ...]:
+    """One sweep per route and energy manager: its scenario and sweep files in ``sweeps/`` of the study's
+    folder, its results in ``sweeps/<ems>_<route>/``."""
+    out = []
     for route in ROUTES:
         if (quick, route) not in GRIDS:
             continue
-        write_text(folder / f"scenario_{route}.toml", _scenario_text(route))
         for ems in QUICK_EMS if quick else EMS:
-            say(f"sweep {route}, {ems}")
-            path = write_text(folder / f"{ems}_{route}.toml", _sweep_text(route, ems, quick))
-            t0 = time.perf_counter()
-            rep = run_sweep(load_sweep(path), folder / f"{ems}_{route}", progress=False, replace=True)
-            frames[(route, ems)] = load_results(folder / f"{ems}_{route}").frame
-            info[f"{ems} {route}"] = {"designs": rep.total, "failed": rep.failed, "invalid": rep.invalid,
-                                      "wall_s": time.perf_counter() - t0}
-    return frames, info
+            files = {f"sweeps/scenario_{route}.toml": _scenario_text(route),
+                     f"sweeps/{ems}_{route}.toml": _sweep_text(route, ems, quick)}
+            out.append(SweepCase(f"{ems} {route}", files, f"sweeps/{ems}_{route}.toml", f"sweeps/{ems}_{route}",
+                                 f"sweep {route}, {ems}"))
+    return tuple(out)
 
 
-def baselines(quick: bool) -> dict:
-    """:func:`baseline` on every route of the study, at the stack sizes of its grid."""
-    return {route: baseline(GRIDS[(quick, route)][0], route) for route in ROUTES if (quick, route) in GRIDS}
+def cases(quick: bool) -> tuple:
+    """The sweeps, then the stack-only baseline of each route (one batch over the stack sizes of its grid)."""
+    bases = tuple(Computation(f"baseline {route}", lambda runs, ps, route=route: baseline(GRIDS[(quick, route)][0],
+                                                                                           route),
+                              "stack-only baseline" if i == 0 else "")
+                  for i, route in enumerate(r for r in ROUTES if (quick, r) in GRIDS))
+    return sweep_cases(quick) + bases
 
 
 def baseline(cells, route: str = "R1") -> dict:
