@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import ClassVar
 
+from ..core.errors import H2loopError
 from ..core.parameters import ParameterSet
 from ..io.atomic import write_text
 from ..io.results import write_json
@@ -174,9 +175,10 @@ class Study(abc.ABC):
         out = {"parameter set": params.name} if params is not None else {}
         return {**out, "mode": "quick" if self.quick else "full"}
 
-    def run(self, folder: Path, progress: Callable[[str], None] | None = None) -> tuple[object, ParameterSet | None]:
-        """Run every case in order (sweeps write into ``folder``) and analyse the runs: ``(results, parameter
-        set)``."""
+    def run(self, progress: Callable[[str], None] | None = None,
+            folder: Path | None = None) -> tuple[object, ParameterSet | None]:
+        """Run every case in order and analyse the runs: ``(results, parameter set)``. Sweeps write their files
+        and results into ``folder`` (the study's output folder)."""
         say = progress or (lambda step: None)
         params = self.parameters()
         runs, systems = {}, {}
@@ -184,7 +186,9 @@ class Study(abc.ABC):
             if case.section:
                 say(case.section)
             if isinstance(case, SweepCase):
-                runs[case.name] = run_sweep_case(case, folder, runs)
+                if folder is None:
+                    raise H2loopError(f"case {case.name!r} is a sweep: give run() the folder it writes into")
+                runs[case.name] = run_sweep_case(case, Path(folder), runs)
             elif isinstance(case, Computation):
                 runs[case.name] = run_computation(case, runs, params)
             else:
@@ -196,7 +200,7 @@ class Study(abc.ABC):
         t0 = time.perf_counter()
         folder = Path(out_dir) / self.name
         folder.mkdir(parents=True, exist_ok=True)
-        results, params = self.run(folder, progress)
+        results, params = self.run(progress, folder=folder)
         if progress is not None:
             progress("comparison, figures and report")
         rows = self.compare(results, params)
