@@ -11,7 +11,7 @@ import pytest
 
 from h2loop import params
 from h2loop.models.reformer.reactor import INPUTS
-from h2loop.studies.garcia2012_pairing import PairingPI, open_loop_params, pairing_params
+from h2loop.studies.garcia2012.pairing import PairingPI, open_loop_params, pairing_params
 from h2loop.systems import reformer as ref
 
 NAMES = [v.name for v in INPUTS]

@@ -1,4 +1,4 @@
-"""The optimisation tuner of the garcia2012 study: SIMC gains refined by Nelder-Mead on ISE + λ·effort.
+"""h2loop's optimisation tuner for García et al. (2012): SIMC gains refined by Nelder-Mead on ISE + λ·effort.
 
 For each structure the four PI gains start from SIMC and are scaled by ``exp(x)`` (``x`` per gain, bounded
 to ×0.1…×10 so signs never flip) to minimise (:func:`h2loop.analysis.ise_plus_effort`, summed over loops)
@@ -20,16 +20,18 @@ together with the CO change (g(F_H2, T_in) ≈ −0.0017).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
 
-from ..analysis import ise_plus_effort, optimize_pi
-from ..core.errors import H2loopError
-from ..systems import reformer as ref
-from . import garcia2012_runs as runs
+from ...analysis import ise_plus_effort, optimize_pi
+from ...core.errors import H2loopError
+from ...systems import reformer as ref
+from .cases import loop_case, refs, run
+from .model import INPUT_NAMES, OUTPUT_NAMES
 
-__all__ = ["WEIGHT", "HORIZON", "DELTA", "H2_SIGN", "scenario", "cost", "optimise"]
+__all__ = ["WEIGHT", "HORIZON", "DELTA", "H2_SIGN", "Optimised", "scenario", "cost", "optimise"]
 
 WEIGHT = 0.1
 """λ: weight of the normalised input moves against the normalised ISE."""
@@ -42,6 +44,23 @@ H2_SIGN = {1: 1.0, 2: 1.0, 3: -1.0, 4: 0.0, 5: -1.0}
 _PENALTY = 1e12  # cost of gains whose run fails or is not finite (keeps Nelder-Mead's comparisons defined)
 
 
+@dataclasses.dataclass(frozen=True)
+class Optimised:
+    """The optimisation tuner's result for one structure."""
+
+    gains: tuple[float, float, float, float]
+    simc_gains: tuple[float, float, float, float]
+    """The start."""
+    cost_simc: float
+    """J at the start [s]."""
+    cost: float
+    """J of the optimised gains [s]."""
+    evaluations: int
+    """Closed-loop runs used."""
+    wall_s: float
+    """Wall time of the optimisation [s]."""
+
+
 def scenario(structure: int) -> dict:
     """The optimisation scenario of ``structure`` in the study's layout (``duration``, ``H2``, ``CO``)."""
     return {"duration": HORIZON, "H2": (250.0, H2_SIGN[structure] * DELTA), "CO": (20.0, DELTA)}
@@ -50,24 +69,23 @@ def scenario(structure: int) -> dict:
 def cost(ctx, structure: int, gains, sc=None) -> float:
     """J of the closed loop of ``structure`` with ``gains`` (kp1, ki1, kp2, ki2) on ``scenario(structure)``."""
     sc = sc or scenario(structure)
-    refs = ((sc["H2"][0], 1.0, 1.0 + sc["H2"][1]), (sc["CO"][0], 1.0, 1.0 + sc["CO"][1]))
     try:
-        tr = runs.closed_loop(ctx, structure, gains, sc["duration"], refs)
+        tr = run(loop_case(ctx, f"optimisation S{structure}", structure, gains, sc["duration"], refs(sc)))
     except H2loopError:
         return _PENALTY
     t = tr.t
     J = 0.0
-    for o, r in zip(runs.OUTPUT_NAMES, ref.REFERENCES, strict=True):
+    for o, r in zip(OUTPUT_NAMES, ref.REFERENCES, strict=True):
         e = (np.asarray(tr[f"{o} [mol/s]"]) / np.asarray(tr[ref.column(r)]) - 1) / DELTA
         J += ise_plus_effort(t, e, np.zeros_like(e))
     for n in ref.STRUCTURES[structure]:
         u = np.asarray(tr[ref.column(n)])
-        m = np.diff(u, prepend=u[0]) / (ctx.u0[runs.INPUT_NAMES.index(n)] * DELTA)
+        m = np.diff(u, prepend=u[0]) / (ctx.u0[INPUT_NAMES.index(n)] * DELTA)
         J += ise_plus_effort(t, np.zeros_like(m), m, WEIGHT)
     return float(J) if np.isfinite(J) else _PENALTY
 
 
-def optimise(ctx, structure: int, start, max_evals: int) -> dict:
+def optimise(ctx, structure: int, start, max_evals: int) -> Optimised:
     """Nelder-Mead on the log-scale factors of the four gains from ``start`` (SIMC), ``max_evals`` runs.
 
     The budget counts every run: the start, the initial simplex (5 vertices: the start and each gain ×1.65)
@@ -89,11 +107,6 @@ def optimise(ctx, structure: int, start, max_evals: int) -> dict:
         method="Nelder-Mead",
         options={"maxfev": max_evals - 1, "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6},
     )
-    return {
-        "gains": (g0 * np.exp(r["x"])).tolist(),
-        "SIMC gains": g0.tolist(),
-        "cost SIMC": costs[0],  # optimize_pi scores the start first
-        "cost": r["fun"],
-        "evaluations": len(costs),
-        "wall [s]": time.perf_counter() - t0,
-    }
+    return Optimised(tuple((g0 * np.exp(r["x"])).tolist()), tuple(g0.tolist()),
+                     costs[0],  # optimize_pi scores the start first
+                     r["fun"], len(costs), time.perf_counter() - t0)

@@ -16,10 +16,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..controllers.decentralized import DecentralizedPI
-from ..controllers.pid import pid_law
-from ..core.controller import AbstractController
-from ..models.reformer.reactor import INPUTS
+from ...controllers.decentralized import DecentralizedPI
+from ...controllers.pid import pid_law
+from ...core.controller import AbstractController
+from ...models.reformer.reactor import INPUTS
 
 __all__ = ["PairingPI", "pairing_params", "open_loop_params", "MEASUREMENTS"]
 

@@ -3,13 +3,17 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
-from ..io.atomic import atomic_path
-from ..plot import headless as plt
-from ..systems.reformer import column
+from ...io.atomic import atomic_path
+from ...plot import headless as plt
+from ...systems.reformer import STRUCTURES, column
+from ..report import Figure
+from .model import INPUT_NAMES
 
-__all__ = ["outputs_figure", "inputs_figure", "op_figure", "FIGURES", "declared_figures"]
+__all__ = ["outputs_figure", "inputs_figure", "op_figure", "write_figures", "FIGURES", "declared_figures"]
 
 _RUNS = "with the published gains of Table 3 (solid) and h2loop's SIMC gains (dashed); dotted: the references"
 FIGURES = {
@@ -93,3 +97,24 @@ def op_figure(path, runs: dict, output: str, title: str):
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def write_figures(res, d: Path) -> tuple[Figure, ...]:
+    """Write the figures of :func:`declared_figures` from the study's results ``res`` into ``d``."""
+    runs = res.tests.trajectories
+    u_nom = dict(zip(INPUT_NAMES, res.u0, strict=True))
+    paths = [
+        outputs_figure(d / "fig1_structure1_outputs.png", runs[1],
+                       "Fig. 1: structure 1, +10 % CO ref at 50 s, +10 % H2 ref at 400 s"),
+        inputs_figure(d / "fig2_structure1_inputs.png", runs[1], STRUCTURES[1], u_nom,
+                      "Fig. 2: structure 1, manipulated variables"),
+    ]
+    if not res.setup.quick:
+        paths.append(outputs_figure(d / "fig3_structure2_outputs.png", runs[2],
+                                    "Fig. 3: structure 2, +1 % CO ref at 500 s, +1 % H2 ref at 7200 s"))
+        paths.append(outputs_figure(d / "fig4_structure3_outputs.png", runs[3],
+                                    "Fig. 4: structure 3, +10 % CO ref at 50 s, +5 % H2 ref at 4000 s"))
+    ops = res.tests.op_trajectories
+    paths.append(op_figure(d / "fig5_op_h2.png", ops, "F_H2", "Fig. 5: structure 1 from OP1-OP4, F_H2"))
+    paths.append(op_figure(d / "fig6_op_co.png", ops, "F_CO", "Fig. 6: structure 1 from OP1-OP4, F_CO"))
+    return tuple(Figure(p.name, FIGURES[p.name]) for p in map(Path, paths))
