@@ -139,4 +139,4 @@ def loop_case(ctx: Context, name: str, structure: int, gains, duration: float, r
 
 def run(case: LoopCase):
     """The trajectory of ``case`` (:func:`~h2loop.studies.case.run_case`: one :func:`h2loop.sim.simulate`)."""
-    return run_case(lambda params: case.system, None, case, case.system).trajectory
+    return run_case(lambda params: case.system, None, case).trajectory

@@ -5,7 +5,7 @@ deviations explained, and the figures."""
 
 from __future__ import annotations
 
-from ..report import Paragraph, Report, Section, Table
+from ..report import Items, Paragraph, Report, Section
 from . import tables
 from .optimise import DELTA, HORIZON, WEIGHT
 
@@ -46,11 +46,10 @@ _DEVIATIONS = (
 
 
 def _nominal(res) -> Section:
-    return Section("Nominal point and dynamics", (Table(("quantity", "h2loop", "paper"), (
-        ("outlet F_H2 [mol/s]", f"{res.y0[0]:.6g}", "6.39e-3 (Table 2)"),
-        ("outlet F_CO [mol/s]", f"{res.y0[1]:.6g}", "1.34e-4 (Table 2)"),
-        ("C, H, O atom balances closed to (relative)", f"{res.controllability.atom_closure:.1e}", ""),
-        ("pure delay (t2% of F_H2 after a +10 % F_E step) [s]", f"{res.t2:.2f}", "≈ 11 (section 3)"))),))
+    return Section("Nominal point and dynamics", (Items((
+        f"outlet F_H2 = {res.y0[0]:.6g} mol/s, F_CO = {res.y0[1]:.6g} mol/s (Table 2: 6.39e-3, 1.34e-4);",
+        f"C, H, O atom balances closed to {res.controllability.atom_closure:.1e} relative;",
+        f"pure delay (t2% of F_H2 after a +10 % F_E step): {res.t2:.2f} s (paper: ≈ 11 s).")),))
 
 
 def _controllability(res) -> Section:
@@ -88,5 +87,5 @@ def build(study, res, rows, figures, claims) -> Report:
     intro = (Paragraph(_METHOD + (" **Quick mode**: structure 1 only, short horizons." if study.quick else "")),)
     sections = (_nominal(res), _controllability(res), _tuning(res), *_tests(res),
                 Section("The paper's claims", (tables.claims_table(claims),)),
-                Section("Deviations and why", tuple(Paragraph(t) for t in _DEVIATIONS)))
-    return Report(study.title, intro, tuple(rows), (), sections, tuple(figures))
+                Section("Deviations and why", (Items(_DEVIATIONS),)))
+    return Report(study.title, intro=intro, rows=tuple(rows), sections=sections, figures=tuple(figures))

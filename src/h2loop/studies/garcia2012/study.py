@@ -14,9 +14,8 @@ from __future__ import annotations
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-from ...io.results import write_json
 from ...systems import reformer as ref
-from ..base import Study, StudyResult
+from ..base import Study
 from . import (
     claims,
     comparison,
@@ -162,8 +161,6 @@ class Garcia2012(Study):
                 f"{SOLVER.atol:g}), PI sample time 1 s", "nodes per stage": self.context(params).plant.nodes,
                 "quick": self.quick}
 
-    def reproduce(self, out_dir, progress=None) -> StudyResult:
-        """:meth:`Study.reproduce`, and ``summary.json`` (every result, :func:`.summary.summary`)."""
-        res = super().reproduce(out_dir, progress)
-        write_json(summary(res.results, claims.claims(res.results), res.wall_s), res.folder / "summary.json")
-        return res
+    def summary(self, results) -> dict:
+        """``summary.json``: every result (:func:`.summary.summary`)."""
+        return summary(results, claims.claims(results))

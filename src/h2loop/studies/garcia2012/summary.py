@@ -2,8 +2,9 @@
 
 Keys: ``quick``, ``y0``, ``u0``, ``G``, ``G_10pct``, ``ranking``, ``structures``, ``atom_closure``, ``t2``,
 ``tuning``, ``optimised``, ``reach``, ``closed``, ``disturbance``, ``optimisation wall time [s]``, ``ops``,
-``claims``, ``wall time [s]``; structures by number, set-point tests by gains ("Table 3", "h2loop SIMC",
-"h2loop optimised") with their "CO change" and "H2 change".
+``claims`` and ``wall time [s]`` (added by :meth:`h2loop.studies.Study.reproduce`); structures by number,
+set-point tests by gains ("Table 3", "h2loop SIMC", "h2loop optimised") with their "CO change" and
+"H2 change".
 """
 
 from __future__ import annotations
@@ -49,8 +50,8 @@ def _optimised(res) -> dict:
     return out
 
 
-def summary(res, claims, wall_s: float) -> dict:
-    """The summary of :class:`~.results.Results` ``res`` with its ``claims`` and the study's wall time."""
+def summary(res, claims) -> dict:
+    """The summary of :class:`~.results.Results` ``res`` with its ``claims`` (the study adds its wall time)."""
     c, t = res.controllability, res.tests
     return _plain({
         "quick": res.setup.quick, "y0": res.y0, "u0": res.u0, "G": c.G, "G_10pct": c.G_10pct,
@@ -67,7 +68,6 @@ def summary(res, claims, wall_s: float) -> dict:
         "optimisation wall time [s]": res.optimisation_wall_s,
         "ops": {k: _test(v, gains=k == "nominal") for k, v in t.ops.items()},
         "claims": [list(x) for x in claims],
-        "wall time [s]": wall_s,
     })
 
 
