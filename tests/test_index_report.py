@@ -2,7 +2,8 @@
 and rendered by a real headless browser (Debian's chromium): a screenshot shows the page, and the DOM the
 browser built holds the tables and decoded images.
 
-Oracles: the page's own data (the comparison CSV it was built from) and chromium's rendering.
+Oracles: the page's own data (the rows and report model it was built from, the comparison CSV written from
+the same rows) and chromium's rendering.
 """
 
 import csv
@@ -13,26 +14,33 @@ import matplotlib.pyplot as plt
 import pytest
 
 from h2loop.io.markdown import markdown_to_html
+from h2loop.studies import Figure, Items, Report, Section, StudyResult, Table
 from h2loop.studies.comparison import Row, fmt_change, fmt_number, fmt_percent, summary, write_comparison
 from h2loop.studies.index import deviation_class, write_index
+from h2loop.studies.report import to_markdown
 from page_check import assert_readable, chromium, flags, probe
+
+
+def _result(folder, name, rows, report, **kw) -> StudyResult:
+    return StudyResult(name, kw.get("title", "Demo study"), None, tuple(rows), report, folder, False,
+                       kw.get("settings", {}), {}, 1.0)
 
 
 @pytest.fixture()
 def fake_run(tmp_path):
     d = tmp_path / "demo_study"
     d.mkdir()
-    write_comparison(d / "comparison.csv", [Row("stack power", "W", 339.3, 346.1, "Fig. 4"),
-                                             Row("speed drop", "%", 10.7, 14.0, "Sec. 3.4"),
-                                             Row("no number", "-", None, 3.0, "Sec. 5", "derived")])
+    rows = [Row("stack power", "W", 339.3, 346.1, "Fig. 4"), Row("speed drop", "%", 10.7, 14.0, "Sec. 3.4"),
+            Row("no number", "-", None, 3.0, "Sec. 5", "derived")]
+    write_comparison(d / "comparison.csv", rows)
     fig, ax = plt.subplots(figsize=(3, 2))
     ax.plot([0, 1], [0, 1])
     fig.savefig(d / "fig1.png")
     plt.close(fig)
-    (d / "report.md").write_text("# Demo\n\n## Physical consistency\n\n- a **finding** with `code`\n\n"
-                                 "| a | b |\n|---|---|\n| 1 | 2 |\n\n## Figures\n\n- ![Figure 1: a line](fig1.png)\n")
-    results = {"demo_study": {"title": "Demo study", "settings": {"parameter set": "x"}, "wall_s": 1.0,
-                              "captions": {"fig1.png": "Figure 1: a line"}}}
+    report = Report("Demo", rows=tuple(rows), figures=(Figure("fig1.png", "Figure 1: a line"),), sections=(
+        Section("Physical consistency", (Items(("a **finding** with `code`",)), Table(("a", "b"), (("1", "2"),)))),))
+    (d / "report.md").write_text(to_markdown(report))
+    results = {"demo_study": _result(d, "demo_study", rows, report, settings={"parameter set": "x"})}
     return tmp_path, write_index(tmp_path, results, wall=2.0)
 
 
@@ -103,5 +111,6 @@ def test_a_row_that_holds_by_definition_is_not_rated(tmp_path):
     (tmp_path / "s").mkdir()
     rows = [Row("PID energy", "%", 100.0, 100.0, "Table 4", cause="definition"),
             Row("fuzzy-PID energy", "%", 96.4, 96.0, "Table 4")]
-    page = write_index(tmp_path, {"s": {"title": "S", "rows": rows}}).read_text()
+    res = _result(tmp_path / "s", "s", rows, Report("S", rows=tuple(rows)), title="S")
+    page = write_index(tmp_path, {"s": res}).read_text()
     assert '<tr class="na"><td>PID energy</td>' in page and '<tr class="ok"><td>fuzzy-PID energy</td>' in page

@@ -4,8 +4,8 @@ A study is a :class:`Study` (:mod:`.base`): declared :class:`Case` objects run t
 results, published numbers as data (:class:`Published`, :mod:`.published`) and one :class:`Report` rendered to
 ``report.md`` and the HTML page (:mod:`.report`). Each study package defines
 ``reproduce(out_dir, quick=False, progress=None)`` writing ``out_dir/<study>/comparison.csv``, ``report.md``
-and the figures and returning a :class:`StudyResult` (studies not yet ported return a dict with the same
-fields). ``quick=True`` runs the reduced version used by the tests.
+and the figures and returning a :class:`StudyResult`. ``quick=True`` runs the reduced version used by the
+tests.
 """
 
 from __future__ import annotations

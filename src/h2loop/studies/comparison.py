@@ -1,7 +1,8 @@
 """Published-versus-reproduced tables, shared by every study.
 
 Published numbers are data: each study keeps them in ``studies/data/<study>_published.toml`` with the table,
-figure or section they come from, and :func:`load_published` reads them. ``comparison.csv`` has the columns
+figure or section they come from and the case and metric they compare with (:mod:`.published` reads them and
+pairs each with its computed value). ``comparison.csv`` has the columns
 ``quantity, unit, published, reproduced, rel_error, source, note`` (full precision, for machines); the
 tables people read (:func:`markdown_table`, the HTML page) show 4 significant digits (:func:`fmt_number`) and
 :func:`summary` says in one paragraph how many published numbers are reproduced within 5 % and 20 % and why
@@ -14,17 +15,15 @@ import csv
 import dataclasses
 import io
 import math
-import tomllib
 from pathlib import Path
 
 from ..io.atomic import write_text
 
-__all__ = ["Row", "load_published", "write_comparison", "markdown_table", "table_cells", "extra_titles", "COLUMNS",
+__all__ = ["Row", "write_comparison", "markdown_table", "table_cells", "extra_titles", "COLUMNS",
            "CAUSES", "fmt_number",
            "fmt_percent", "fmt_change", "summary"]
 
 COLUMNS = ("quantity", "unit", "published", "reproduced", "rel_error", "source", "note")
-_DATA = Path(__file__).parent / "data"
 CAUSES = {
     "reduced": "the reduced run (--quick) is not the paper's scenario",
     "inconsistent": "the published number contradicts the paper's own data (see the physical-consistency "
@@ -64,12 +63,6 @@ class Row:
         if not (math.isfinite(self.published) and math.isfinite(self.reproduced)):
             return None
         return (self.reproduced - self.published) / abs(self.published)
-
-
-def load_published(study: str) -> dict:
-    """The published numbers of ``study``: ``{key: {"value", "unit", "source", ...}}``."""
-    path = _DATA / f"{study}_published.toml"
-    return tomllib.loads(path.read_text())
 
 
 def write_comparison(path, rows) -> Path:

@@ -3,28 +3,25 @@
 Per study: a one-paragraph summary (how many published numbers are reproduced within 5 % and 20 %, and why the
 others are not), the published-versus-reproduced table coloured by deviation (4 significant digits), every
 figure the study declares with its caption (embedded as base64 PNG, so the page needs no network and no other
-file; a missing one is marked), the study's own report (Markdown rendered by markdown-it-py, with its
-physical-consistency findings) and the run's settings (h2loop version, parameter sets, solver, wall time).
+file; a missing one is marked), the study's own report and the run's settings (h2loop version, parameter
+sets, solver, wall time).
 
-A study's result (what its ``reproduce`` returns) gives ``title``, ``rows`` (:class:`~.comparison.Row`; else
-``comparison.csv`` is read), ``captions`` (figure file → caption), ``causes`` (its own causes of deviation),
-``quick``, ``settings`` and ``wall_s``.
+Everything comes from the :class:`~.base.StudyResult` each study's ``reproduce`` returns: its rows, its
+:class:`~.report.Report` (rendered by :func:`~.report.to_html`, the same model ``report.md`` is written from,
+so nothing is read back from ``report.md``), its causes of deviation and settings.
 """
 
 from __future__ import annotations
 
 import base64
-import csv
 import html
 import platform
-import re
 from pathlib import Path
 
 from .. import __version__
 from ..io.atomic import write_text
-from ..io.markdown import markdown_to_html
 from .base import StudyResult
-from .comparison import Row, summary, table_cells
+from .comparison import summary, table_cells
 from .report import to_html
 
 __all__ = ["write_index", "deviation_class"]
@@ -57,13 +54,6 @@ def _img(path: Path, alt: str) -> str:
     data = base64.b64encode(path.read_bytes()).decode()
     return (f'<img src="data:image/png;base64,{data}" alt="{html.escape(alt)}" '
             f'data-file="{html.escape(path.name)}">')
-
-
-def _rows_from_csv(path: Path) -> list[Row]:
-    with path.open() as f:
-        return [Row(r["quantity"], r["unit"], float(r["published"]) if r["published"] else None,
-                    float(r["reproduced"]) if r["reproduced"] else None, r["source"], r["note"])
-                for r in csv.DictReader(f)]
 
 
 def _comparison_html(rows) -> str:
@@ -102,7 +92,7 @@ def _settings_html(settings, wall_s=None) -> str:
         + "</tbody></table>")
 
 
-def _result_section(name: str, res: StudyResult) -> str:
+def _study_section(name: str, res: StudyResult) -> str:
     """A study's section from its report model: summary, coloured table, figures, report text, settings."""
     parts = [f'<section id="{name}"><h2>{html.escape(res.title)}</h2>']
     if res.rows:
@@ -119,69 +109,18 @@ def _result_section(name: str, res: StudyResult) -> str:
     return "\n".join(parts)
 
 
-def _study_section(out: Path, name: str, result) -> str:
-    if isinstance(result, StudyResult):
-        return _result_section(name, result)
-    d = out / name
-    comp = d / "comparison.csv"
-    rows = result.get("rows") or (_rows_from_csv(comp) if comp.is_file() else [])
-    parts = [f'<section id="{name}"><h2>{html.escape(result.get("title", name))}</h2>']
-    if rows:
-        text = summary(rows, bool(result.get("quick")), result.get("causes"))
-        parts.append(f'<p class="summary">{html.escape(text)}</p>')
-        parts.append("<h3>Published versus reproduced</h3>" + _comparison_html(rows))
-    captions = result.get("captions", {})
-    if captions:
-        parts.append("<h3>Figures</h3>" + _figures_html(d, captions))
-    report = d / "report.md"
-    if report.is_file():
-        def image(src, alt):
-            p = d / src
-            return _img(p, alt) if p.is_file() else f'<span class="missing">missing figure {html.escape(src)}</span>'
-
-        parts.append("<h3>Report</h3>" + markdown_to_html(_without_duplicates(report.read_text()), image=image,
-                                                           shift=2))
-    parts.append(_settings_html(result.get("settings", {}), result.get("wall_s")))
-    parts.append("</section>")
-    return "\n".join(parts)
-
-
-def _section(md: str, heading: str):
-    """``(start, end)`` of the ``## heading...`` section of ``md`` (to the next ``## `` or the end), or None."""
-    m = re.search(rf"^## {heading}.*?(?=^## |\Z)", md, flags=re.S | re.M)
-    return None if m is None else m.span()
-
-
-def _without_duplicates(md: str) -> str:
-    """The report without what the page shows itself: its title, the table of its published-versus-reproduced
-    section (its text stays) and its figures section."""
-    md = re.sub(r"\A# .*\n", "", md)
-    span = _section(md, "Published (versus|against) reproduced")
-    if span:
-        body = "\n".join(line for line in md[span[0]:span[1]].splitlines()[1:] if not line.lstrip().startswith("|"))
-        keep = f"## Notes on the comparison\n{body}\n" if body.strip() else ""
-        md = md[:span[0]] + keep + md[span[1]:]
-    span = _section(md, "Figures")
-    if span:
-        md = md[:span[0]] + md[span[1]:]
-    return md
-
-
-def _title(name, result) -> str:
-    return result.title if isinstance(result, StudyResult) else result.get("title", name)
-
-
 def write_index(out, results: dict, wall: float | None = None) -> Path:
-    """Write ``out/index.html`` for the studies in ``results`` (name → the dict ``reproduce`` returned)."""
+    """Write ``out/index.html`` for the studies in ``results`` (name → the :class:`~.base.StudyResult` its
+    ``reproduce`` returned)."""
     out = Path(out)
-    nav = "".join(f'<a href="#{n}">{html.escape(_title(n, r))}</a>' for n, r in results.items())
+    nav = "".join(f'<a href="#{n}">{html.escape(r.title)}</a>' for n, r in results.items())
     head = (f"<p>h2loop {__version__} · Python {platform.python_version()} · "
             + (f"whole job {wall:.0f} s · " if wall is not None else "")
             + f"{len(results)} studies</p>"
             '<p class="legend">deviation from the published number: '
             '<span style="background:#d7f2dc">&lt; 5 %</span><span style="background:#fbf0c4">&lt; 20 %</span>'
             '<span style="background:#f7d0cc">≥ 20 %</span><span style="background:#eee">no number</span></p>')
-    body = "\n".join(_study_section(out, n, r) for n, r in results.items())
+    body = "\n".join(_study_section(n, r) for n, r in results.items())
     page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>h2loop: the studies</title>'
             f"<style>{_CSS}</style></head><body><h1>h2loop: the seed studies reproduced and the hybrid study</h1>{head}"
             f"<nav>{nav}</nav>{body}</body></html>\n")

@@ -97,7 +97,7 @@ class Garcia2012(Study):
         with ThreadPoolExecutor(max_workers=2) as pool:
             return {c.name: v for c, v in zip(cases, pool.map(one, cases), strict=True)}
 
-    def run(self, progress=None):
+    def run(self, progress=None, folder=None):
         """Run the stages (module docstring): ``(results, parameter set)``."""
         say = progress or (lambda step: None)
         params, s = self.parameters(), self.setup
