@@ -11,8 +11,20 @@ from pathlib import Path
 
 import pytest
 
-from h2loop.core import H2loopError
-from h2loop.studies import Case, Comparison, Figure, Items, NotComputed, Paragraph, Published, Report, Section, Table
+from h2loop.core import Constant, H2loopError, Scenario, SolverOptions, Step
+from h2loop.studies import (
+    Case,
+    Comparison,
+    Figure,
+    Items,
+    NotComputed,
+    Paragraph,
+    Published,
+    Report,
+    Section,
+    Study,
+    Table,
+)
 from h2loop.studies.comparison import Row
 from h2loop.studies.published import Computed, compare
 from h2loop.studies.report import to_html, to_markdown
@@ -75,3 +87,41 @@ def test_case_errors_name_the_case():
         Case("x", None, ({"plant.a": 1}, {"plant.a": 2}), ("one",))
     with pytest.raises(H2loopError, match="case 'y': give designs or controller_params"):
         Case("y", None, ({"plant.a": 1},), controller_params={"k": 1})
+
+
+class _Lag(Study):
+    """The textbook PI loop for two time constants; its "published" final value is the set point."""
+
+    name, title = "textbook_first_order", "PI control of a first-order lag"
+
+    def published(self):
+        return tuple(Published(f"tau{t:g}", f"final output, tau = {t:g} s", 1.0, "-", "integral action", "lag",
+                               f"final output [-], tau = {t:g} s") for t in (2.0, 5.0))
+
+    def cases(self, params):
+        sc = Scenario(40.0, {"reference": Step(1.0, 0.0, 1.0), "disturbance": Constant(0.0)},
+                      solver=SolverOptions("rk4", 0.01))
+        return (Case("lag", sc, ({"plant.time_constant": 2.0}, {"plant.time_constant": 5.0})),)
+
+    def analyse(self, runs, params):
+        return runs["lag"].trajectory["output [-]"][:, -1].tolist()
+
+    def values(self, results, params):
+        return {("lag", f"final output [-], tau = {t:g} s"): y for t, y in zip((2.0, 5.0), results, strict=True)}
+
+    def figures(self, results, folder):
+        return ()
+
+    def report(self, results, rows, figures):
+        return Report(self.title, rows=tuple(rows))
+
+
+def test_compare_with_another_parameter_set_adds_a_column(tmp_path):
+    """Oracle: the same parameter set run again gives the same numbers bit for bit; the column appears in
+    comparison.csv and report.md under the set's name. The default system is the one the set names."""
+    res = _Lag(compare_with=("textbook_first_order",)).reproduce(tmp_path)
+    for row in res.rows:
+        assert row.extra == (("textbook_first_order", row.reproduced),) and abs(row.reproduced - 1.0) < 1e-3
+    header = (tmp_path / "textbook_first_order" / "comparison.csv").read_text().splitlines()[0]
+    assert header == "quantity,unit,published,reproduced,rel_error,source,note,textbook_first_order"
+    assert "| rel. error | textbook_first_order | source |" in (res.folder / "report.md").read_text()

@@ -74,6 +74,9 @@ class Study(abc.ABC):
     ----------
     quick : bool
         The reduced version (shorter runs, fewer designs) the tests use.
+    compare_with : tuple of str
+        Further registered parameter sets: the cases run again with each, and the comparison gains one column
+        per set (titled by its name) beside h2loop's value (:meth:`extra_columns`).
 
     Examples
     --------
@@ -123,8 +126,9 @@ class Study(abc.ABC):
     causes: ClassVar[Mapping[str, str]] = {}
     """The study's own causes of deviation (added to :data:`h2loop.studies.comparison.CAUSES`)."""
 
-    def __init__(self, quick: bool = False):
+    def __init__(self, quick: bool = False, compare_with: tuple[str, ...] = ()):
         self.quick = quick
+        self.compare_with = tuple(compare_with)
 
     def parameters(self) -> ParameterSet | None:
         """The parameter set the cases run with (default: the registered set named :attr:`name`)."""
@@ -175,12 +179,12 @@ class Study(abc.ABC):
         out = {"parameter set": params.name} if params is not None else {}
         return {**out, "mode": "quick" if self.quick else "full"}
 
-    def run(self, progress: Callable[[str], None] | None = None,
-            folder: Path | None = None) -> tuple[object, ParameterSet | None]:
+    def run(self, progress: Callable[[str], None] | None = None, folder: Path | None = None,
+            params: ParameterSet | None = None) -> tuple[object, ParameterSet | None]:
         """Run every case in order and analyse the runs: ``(results, parameter set)``. Sweeps write their files
-        and results into ``folder`` (the study's output folder)."""
+        and results into ``folder`` (the study's output folder); ``params`` replaces :meth:`parameters`."""
         say = progress or (lambda step: None)
-        params = self.parameters()
+        params = self.parameters() if params is None else params
         runs, systems = {}, {}
         for case in self.cases(params):
             if case.section:
@@ -215,9 +219,15 @@ class Study(abc.ABC):
                            self.settings(params), dict(self.causes), time.perf_counter() - t0)
 
     def extra_columns(self, results, params: ParameterSet | None) -> Mapping[str, Values]:
-        """Further comparison columns, title → values by ``(case, metric)`` (e.g. the cases run again with
-        another parameter set); none by default."""
-        return {}
+        """Further comparison columns, title → values by ``(case, metric)``: by default the cases run again
+        with each parameter set of :attr:`compare_with`."""
+        from .. import params as registry
+
+        out = {}
+        for name in self.compare_with:
+            other, other_params = self.run(params=registry.load(name))
+            out[name] = self.values(other, other_params)
+        return out
 
     def compare(self, results, params: ParameterSet | None) -> list[Row]:
         """Every published number beside its computed value (:func:`h2loop.studies.published.compare`)."""

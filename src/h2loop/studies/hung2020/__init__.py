@@ -18,6 +18,10 @@ from .study import Family, Hung2020, Results
 __all__ = ["Hung2020", "Results", "Family", "Setup", "FULL", "QUICK", "reproduce"]
 
 
-def reproduce(out_dir, quick: bool = False, progress=None) -> StudyResult:
-    """Reproduce the study into ``out_dir/hung2020`` (``quick``: 20 s runs, fewer designs, for tests)."""
-    return Hung2020(quick).reproduce(out_dir, progress)
+def reproduce(out_dir, quick: bool = False, progress=None, compare_with: tuple[str, ...] = ()) -> StudyResult:
+    """Reproduce the study into ``out_dir/hung2020`` (``quick``: 20 s runs, fewer designs, for tests).
+
+    ``compare_with``: further parameter sets (e.g. a fitted one), each run through the same cases and shown as
+    one more column of the comparison.
+    """
+    return Hung2020(quick, compare_with).reproduce(out_dir, progress)
