@@ -14,7 +14,7 @@ __all__ = ["reproduce"]
 
 
 def reproduce(study: str, out, quick: bool = False, timings: Path | None | str = "default") -> dict:
-    """Reproduce ``study`` (or ``"all"``) into ``out``; return each study's summary by name.
+    """Reproduce ``study`` (or ``"all"``) into ``out``; return each study's :class:`~h2loop.studies.StudyResult`.
 
     ``timings``: the file of past wall times for the estimate of what remains (default
     :func:`~h2loop.cli.progress.timings_file`; None keeps nothing).
