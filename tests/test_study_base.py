@@ -125,3 +125,18 @@ def test_compare_with_another_parameter_set_adds_a_column(tmp_path):
     header = (tmp_path / "textbook_first_order" / "comparison.csv").read_text().splitlines()[0]
     assert header == "quantity,unit,published,reproduced,rel_error,source,note,textbook_first_order"
     assert "| rel. error | textbook_first_order | source |" in (res.folder / "report.md").read_text()
+
+
+def test_study_errors_name_what_to_fix(tmp_path):
+    """Oracle: the boundary rules: an unknown parameter set in compare_with is refused before anything runs,
+    with close matches; two cases of one name are refused."""
+    with pytest.raises(H2loopError, match="unknown parameter set \\(compare_with\\) 'textbook_first_ordr'.*"
+                                          "textbook_first_order"):
+        _Lag(compare_with=("textbook_first_ordr",))
+
+    class Twice(_Lag):
+        def cases(self, params):
+            return super().cases(params) * 2
+
+    with pytest.raises(H2loopError, match="Twice declares two cases named 'lag'"):
+        Twice().run()

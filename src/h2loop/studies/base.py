@@ -16,7 +16,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import ClassVar
 
-from ..core.errors import H2loopError
+from ..core.errors import H2loopError, UnknownNameError
 from ..core.parameters import ParameterSet
 from ..io.atomic import write_text
 from ..io.results import write_json
@@ -127,6 +127,11 @@ class Study(abc.ABC):
     """The study's own causes of deviation (added to :data:`h2loop.studies.comparison.CAUSES`)."""
 
     def __init__(self, quick: bool = False, compare_with: tuple[str, ...] = ()):
+        from .. import params as registry
+
+        for name in compare_with:
+            if name not in registry.names():
+                raise UnknownNameError("parameter set (compare_with)", name, registry.names())
         self.quick = quick
         self.compare_with = tuple(compare_with)
 
@@ -185,8 +190,13 @@ class Study(abc.ABC):
         and results into ``folder`` (the study's output folder); ``params`` replaces :meth:`parameters`."""
         say = progress or (lambda step: None)
         params = self.parameters() if params is None else params
+        cases = self.cases(params)
+        names = [c.name for c in cases]
+        for name in names:
+            if names.count(name) > 1:
+                raise H2loopError(f"{type(self).__name__} declares two cases named {name!r}: give each its own")
         runs, systems = {}, {}
-        for case in self.cases(params):
+        for case in cases:
             if case.section:
                 say(case.section)
             if isinstance(case, SweepCase):
