@@ -53,7 +53,7 @@ def _gain(a, b, what: str):
     if isinstance(b, NotComputed):
         return b
     if float(a) == 0.0:
-        return NotComputed(f"undefined: {what} is 0 for the first design")
+        return NotComputed(f"undefined: {what} = 0")
     return 100.0 * (float(b) / float(a) - 1.0)
 
 
@@ -71,22 +71,24 @@ def _sweeps(res) -> dict:
     p = {b: {q: _at(pres, s.pressures, q, b, "P_H2") for q in (P, F, X, V)} for b in (1.0, 3.5)}
     out = {("cells", f"stack power [W], k = {n}"): k[n][P] for n in (10, 30, 40)}
     out |= {("cells", f"max propulsion force [N], k = {n}"): k[n][F] for n in (10, 40)}
-    out[("cells", "stack power gain, k = 10 -> 30 [%]")] = _gain(k[10][P], k[30][P], "P_fc")
-    out[("cells", "distance gain, k = 30 -> 40 [%]")] = _gain(k[30][X], k[40][X], "the distance")
-    out[("cells", "max speed gain, k = 30 -> 40 [%]")] = _gain(k[30][V], k[40][V], "the speed")
+    out[("cells", "stack power gain, k = 10 -> 30 [%]")] = _gain(k[10][P], k[30][P], "P_fc(k = 10)")
+    out[("cells", "distance gain, k = 30 -> 40 [%]")] = _gain(k[30][X], k[40][X], "x(k = 30)")
+    out[("cells", "max speed gain, k = 30 -> 40 [%]")] = _gain(k[30][V], k[40][V], "v_max(k = 30)")
     for b in (1.0, 3.5):
         out[("pressure", f"stack power [W], {b:.1f} bar")] = p[b][P]
         out[("pressure", f"max propulsion force [N], {b:.1f} bar")] = p[b][F]
-    out[("pressure", "distance gain, 1.0 -> 3.5 bar [%]")] = _gain(p[1.0][X], p[3.5][X], "the distance")
-    out[("pressure", "max speed gain, 1.0 -> 3.5 bar [%]")] = _gain(p[1.0][V], p[3.5][V], "the speed")
+    out[("pressure", "distance gain, 1.0 -> 3.5 bar [%]")] = _gain(p[1.0][X], p[3.5][X], "x(1.0 bar)")
+    out[("pressure", "max speed gain, 1.0 -> 3.5 bar [%]")] = _gain(p[1.0][V], p[3.5][V], "v_max(1.0 bar)")
     return out
 
 
 def values(res, ps) -> dict:
     """Every value the published numbers name, by ``(case, metric)`` (:class:`~.study.Results` ``res``)."""
     rider, slope = res.rider.metrics, res.slope.metrics
-    out = {("rider", "distance gain, lightest -> heaviest rider [%]"): _gain(rider[X][0], rider[X][-1], "x"),
-           ("rider", "max speed gain, lightest -> heaviest rider [%]"): _gain(rider[V][0], rider[V][-1], "v")}
+    out = {("rider", "distance gain, lightest -> heaviest rider [%]"):
+           _gain(rider[X][0], rider[X][-1], "x(lightest rider)"),
+           ("rider", "max speed gain, lightest -> heaviest rider [%]"):
+           _gain(rider[V][0], rider[V][-1], "v_max(lightest rider)")}
     out |= _sweeps(res)
     for w in ("grade 1.7 %", "grade 2.6 %"):
         out[("slope", f"speed drop without control, {w} [%]")] = 100.0 * float(slope[f"speed drop {w} [-]"][0])
