@@ -13,6 +13,9 @@ import matplotlib
 import numpy as np
 import pandas as pd
 import h2loop.studies.garcia2012, h2loop.studies.hung2020, h2loop.studies.maghfiroh2020  # noqa: E401
+import h2loop.studies.ethanol_bicycle, h2loop.studies.hybrid_bicycle  # noqa: E401
+from h2loop.studies.hybrid_bicycle.figures import _plt
+_plt().subplots()
 from h2loop.plot.sweep import heatmap
 assert "matplotlib.pyplot" not in sys.modules, "a study imported pyplot"
 df = pd.DataFrame({"a": [1.0, 1.0, 2.0, 2.0], "b": [1.0, 2.0, 1.0, 2.0], "metric:m": [1.0, 2.0, 3.0, 4.0],
