@@ -16,9 +16,8 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "h2loop"
 MAX_FILE, MAX_FUNCTION = 300, 60
 
-EXEMPT_PACKAGES = ("studies",)
-"""Packages not checked yet: the studies are being rebuilt on the Study abstraction (issue 17.1); empty this
-when they are."""
+EXEMPT_PACKAGES: tuple[str, ...] = ()
+"""Packages not checked (none: every package of ``src/h2loop`` keeps the limits)."""
 DATA_TABLES: tuple[str, ...] = ()
 """Files exempt from the file limit because they are data tables (by path under ``src/h2loop``): none today."""
 

@@ -3,7 +3,8 @@
 Oracle: each example states its expected output (derived by hand in the docstring: the analytic response of a
 lag, the Jacobian of two cascaded lags, their equilibrium, the scalar Riccati solutions of lqr and dlqr, the
 2×2 RGA in closed form, the centroid of a symmetric fuzzy set, a fit that recovers the time constant its data
-were made with), and doctest compares it with what the code prints.
+were made with, a study of a lag against its analytic step response), and doctest compares it with what the code
+prints.
 The list below is what must carry an ``Examples`` section (issue 17.3).
 """
 
@@ -16,10 +17,11 @@ import h2loop
 from h2loop.analysis import find_operating_point, linearize, rga
 from h2loop.controllers.fuzzy import MamdaniFIS
 from h2loop.controllers.lqr import dlqr, lqr
+from h2loop.studies import Study
 
 DOCUMENTED = {"simulate": h2loop.simulate, "batch": h2loop.batch, "connect": h2loop.connect,
               "linearize": linearize, "find_operating_point": find_operating_point, "fit": h2loop.fit,
-              "lqr": lqr, "dlqr": dlqr, "MamdaniFIS": MamdaniFIS, "rga": rga}
+              "lqr": lqr, "dlqr": dlqr, "MamdaniFIS": MamdaniFIS, "rga": rga, "Study": Study}
 
 
 @pytest.mark.parametrize("name", sorted(DOCUMENTED))

@@ -3,27 +3,26 @@
 Per study: a one-paragraph summary (how many published numbers are reproduced within 5 % and 20 %, and why the
 others are not), the published-versus-reproduced table coloured by deviation (4 significant digits), every
 figure the study declares with its caption (embedded as base64 PNG, so the page needs no network and no other
-file; a missing one is marked), the study's own report (Markdown rendered by markdown-it-py, with its
-physical-consistency findings) and the run's settings (h2loop version, parameter sets, solver, wall time).
+file; a missing one is marked), the study's own report and the run's settings (h2loop version, parameter
+sets, solver, wall time).
 
-A study's result (what its ``reproduce`` returns) gives ``title``, ``rows`` (:class:`~.comparison.Row`; else
-``comparison.csv`` is read), ``captions`` (figure file → caption), ``causes`` (its own causes of deviation),
-``quick``, ``settings`` and ``wall_s``.
+Everything comes from the :class:`~.base.StudyResult` each study's ``reproduce`` returns: its rows, its
+:class:`~.report.Report` (rendered by :func:`~.report.to_html`, the same model ``report.md`` is written from,
+so nothing is read back from ``report.md``), its causes of deviation and settings.
 """
 
 from __future__ import annotations
 
 import base64
-import csv
 import html
 import platform
-import re
 from pathlib import Path
 
 from .. import __version__
 from ..io.atomic import write_text
-from ..io.markdown import markdown_to_html
-from .comparison import Row, fmt_number, fmt_percent, summary
+from .base import StudyResult
+from .comparison import summary, table_cells
+from .report import to_html
 
 __all__ = ["write_index", "deviation_class"]
 
@@ -57,24 +56,18 @@ def _img(path: Path, alt: str) -> str:
             f'data-file="{html.escape(path.name)}">')
 
 
-def _rows_from_csv(path: Path) -> list[Row]:
-    with path.open() as f:
-        return [Row(r["quantity"], r["unit"], float(r["published"]) if r["published"] else None,
-                    float(r["reproduced"]) if r["reproduced"] else None, r["source"], r["note"])
-                for r in csv.DictReader(f)]
-
-
 def _comparison_html(rows) -> str:
-    out = ['<table class="comparison"><thead><tr><th>quantity</th><th>unit</th><th>published</th>'
-           '<th>reproduced</th><th>deviation</th><th>source</th><th>note</th></tr></thead><tbody>']
-    for r in rows:
-        rel = r.rel_error
-        cells = (html.escape(r.quantity), html.escape(r.unit), fmt_number(r.published, 6), fmt_number(r.reproduced),
-                 fmt_percent(rel), html.escape(r.source), html.escape(r.note))
-        cls = "na" if r.cause == "definition" else deviation_class(rel)  # a baseline's 100 % of itself
-        out.append(f'<tr class="{cls}"><td>{cells[0]}</td><td>{cells[1]}</td>'
-                   f'<td class="num">{cells[2]}</td><td class="num">{cells[3]}</td><td class="num dev">{cells[4]}'
-                   f"</td><td>{cells[5]}</td><td>{cells[6]}</td></tr>")
+    rows = list(rows)
+    header, cells = table_cells(rows)
+    n_extra = len(header) - 7
+    kinds = ("", "", "num", "num", "num dev", *(["num"] * n_extra), "", "")
+    head = "".join(f"<th>{'deviation' if h == 'rel. error' else html.escape(h)}</th>" for h in header)
+    out = [f'<table class="comparison"><thead><tr>{head}</tr></thead><tbody>']
+    for r, row in zip(rows, cells, strict=True):
+        cls = "na" if r.cause == "definition" else deviation_class(r.rel_error)  # a baseline's 100 % of itself
+        tds = "".join(f'<td class="{k}">{html.escape(c)}</td>' if k else f"<td>{html.escape(c)}</td>"
+                      for k, c in zip(kinds, row, strict=True))
+        out.append(f'<tr class="{cls}">{tds}</tr>')
     out.append("</tbody></table>")
     return "".join(out)
 
@@ -88,10 +81,10 @@ def _figures_html(d: Path, captions: dict) -> str:
     return "\n".join(parts)
 
 
-def _settings_html(result: dict) -> str:
-    settings = dict(result.get("settings", {}))
-    if "wall_s" in result:
-        settings["wall time [s]"] = f"{result['wall_s']:.1f}"
+def _settings_html(settings, wall_s=None) -> str:
+    settings = dict(settings)
+    if wall_s is not None:
+        settings["wall time [s]"] = f"{wall_s:.1f}"
     if not settings:
         return ""
     return ('<h3>Settings of this run</h3><table class="settings"><tbody>' + "".join(
@@ -99,63 +92,35 @@ def _settings_html(result: dict) -> str:
         + "</tbody></table>")
 
 
-def _study_section(out: Path, name: str, result: dict) -> str:
-    d = out / name
-    comp = d / "comparison.csv"
-    rows = result.get("rows") or (_rows_from_csv(comp) if comp.is_file() else [])
-    parts = [f'<section id="{name}"><h2>{html.escape(result.get("title", name))}</h2>']
-    if rows:
-        text = summary(rows, bool(result.get("quick")), result.get("causes"))
+def _study_section(name: str, res: StudyResult) -> str:
+    """A study's section from its report model: summary, coloured table, figures, report text, settings."""
+    parts = [f'<section id="{name}"><h2>{html.escape(res.title)}</h2>']
+    if res.rows:
+        text = summary(res.rows, res.quick, res.causes)
         parts.append(f'<p class="summary">{html.escape(text)}</p>')
-        parts.append("<h3>Published versus reproduced</h3>" + _comparison_html(rows))
-    captions = result.get("captions", {})
-    if captions:
-        parts.append("<h3>Figures</h3>" + _figures_html(d, captions))
-    report = d / "report.md"
-    if report.is_file():
-        def image(src, alt):
-            p = d / src
-            return _img(p, alt) if p.is_file() else f'<span class="missing">missing figure {html.escape(src)}</span>'
-
-        parts.append("<h3>Report</h3>" + markdown_to_html(_without_duplicates(report.read_text()), image=image,
-                                                           shift=2))
-    parts.append(_settings_html(result))
+        parts.append("<h3>Published versus reproduced</h3>" + _comparison_html(res.rows))
+    if res.report.figures:
+        parts.append("<h3>Figures</h3>" + _figures_html(res.folder, res.captions))
+    body = to_html(res.report, level=4)
+    if body:
+        parts.append("<h3>Report</h3>" + body)
+    parts.append(_settings_html(res.settings, res.wall_s))
     parts.append("</section>")
     return "\n".join(parts)
 
 
-def _section(md: str, heading: str):
-    """``(start, end)`` of the ``## heading...`` section of ``md`` (to the next ``## `` or the end), or None."""
-    m = re.search(rf"^## {heading}.*?(?=^## |\Z)", md, flags=re.S | re.M)
-    return None if m is None else m.span()
-
-
-def _without_duplicates(md: str) -> str:
-    """The report without what the page shows itself: its title, the table of its published-versus-reproduced
-    section (its text stays) and its figures section."""
-    md = re.sub(r"\A# .*\n", "", md)
-    span = _section(md, "Published (versus|against) reproduced")
-    if span:
-        body = "\n".join(line for line in md[span[0]:span[1]].splitlines()[1:] if not line.lstrip().startswith("|"))
-        keep = f"## Notes on the comparison\n{body}\n" if body.strip() else ""
-        md = md[:span[0]] + keep + md[span[1]:]
-    span = _section(md, "Figures")
-    if span:
-        md = md[:span[0]] + md[span[1]:]
-    return md
-
-
 def write_index(out, results: dict, wall: float | None = None) -> Path:
-    """Write ``out/index.html`` for the studies in ``results`` (name → the dict ``reproduce`` returned)."""
+    """Write ``out/index.html`` for the studies in ``results`` (name → the :class:`~.base.StudyResult` its
+    ``reproduce`` returned)."""
     out = Path(out)
-    nav = "".join(f'<a href="#{n}">{html.escape(r.get("title", n))}</a>' for n, r in results.items())
+    nav = "".join(f'<a href="#{n}">{html.escape(r.title)}</a>' for n, r in results.items())
     head = (f"<p>h2loop {__version__} · Python {platform.python_version()} · "
             + (f"whole job {wall:.0f} s · " if wall is not None else "")
             + f"{len(results)} studies</p>"
             '<p class="legend">deviation from the published number: '
             '<span style="background:#d7f2dc">&lt; 5 %</span><span style="background:#fbf0c4">&lt; 20 %</span>'
             '<span style="background:#f7d0cc">≥ 20 %</span><span style="background:#eee">no number</span></p>')
-    body = "\n".join(_study_section(out, n, r) for n, r in results.items())
+    body = "\n".join(_study_section(n, r) for n, r in results.items())
     page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>h2loop: the studies</title>'
             f"<style>{_CSS}</style></head><body><h1>h2loop: the seed studies reproduced and the hybrid study</h1>{head}"
             f"<nav>{nav}</nav>{body}</body></html>\n")
