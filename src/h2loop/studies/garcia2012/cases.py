@@ -12,6 +12,7 @@ its structure and gains.
 from __future__ import annotations
 
 import dataclasses
+from concurrent.futures import ThreadPoolExecutor
 
 import equinox as eqx
 import jax.numpy as jnp
@@ -20,11 +21,11 @@ import numpy as np
 from ...core import Scenario, Steps
 from ...systems import reformer as ref
 from ...systems.base import System
-from ..case import Case, run_case
+from ..case import Case, CaseRun, run_case
 from .model import INPUT_NAMES, SOLVER, Context
 from .pairing import PairingPI, open_loop_params, pairing_params
 
-__all__ = ["Setup", "FULL", "QUICK", "LoopCase", "step_case", "loop_case", "run", "refs"]
+__all__ = ["Setup", "FULL", "QUICK", "LoopCase", "step_case", "loop_case", "run", "run_all", "refs"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -137,6 +138,14 @@ def loop_case(ctx: Context, name: str, structure: int, gains, duration: float, r
                     structure=structure, gains=tuple(map(float, gains)))
 
 
-def run(case: LoopCase):
-    """The trajectory of ``case`` (:func:`~h2loop.studies.case.run_case`: one :func:`h2loop.sim.simulate`)."""
-    return run_case(lambda params: case.system, None, case).trajectory
+def run(case: LoopCase) -> CaseRun:
+    """Run ``case`` on its own system (:func:`~h2loop.studies.case.run_case`: one :func:`h2loop.sim.simulate`)."""
+    return run_case(lambda params: case.system, None, case)
+
+
+def run_all(cases) -> dict[str, CaseRun]:
+    """``{case name: run}``, two at a time on two threads (JAX releases the GIL while compiled code runs; the
+    runs are independent, so the numbers do not depend on the order)."""
+    cases = list(cases)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return {c.name: r for c, r in zip(cases, pool.map(run, cases), strict=True)}

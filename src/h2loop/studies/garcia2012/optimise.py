@@ -70,7 +70,7 @@ def cost(ctx, structure: int, gains, sc=None) -> float:
     """J of the closed loop of ``structure`` with ``gains`` (kp1, ki1, kp2, ki2) on ``scenario(structure)``."""
     sc = sc or scenario(structure)
     try:
-        tr = run(loop_case(ctx, f"optimisation S{structure}", structure, gains, sc["duration"], refs(sc)))
+        tr = run(loop_case(ctx, f"optimisation S{structure}", structure, gains, sc["duration"], refs(sc))).trajectory
     except H2loopError:
         return _PENALTY
     t = tr.t

@@ -1,21 +1,20 @@
 """The García et al. (2012) study: its cases run by section of the paper, measured, compared and reported.
 
-The study runs in stages, because the later cases need what the earlier ones found: the pairing analysis and
-the open-loop steps (section 3) give the tuned gains, which the optimisation tuner refines, and the
-set-point and disturbance tests run with them. :meth:`Garcia2012.cases` declares the cases the parameter set
-alone defines (the open-loop steps, the set-point tests with Table 3's gains, the operating points);
-:meth:`Garcia2012.tuned_cases` those of the tuned gains. Independent runs go two at a time on two threads (JAX
-releases the GIL while compiled code runs; the runs are independent, so the numbers do not depend on the
-order).
+The study runs in steps, each a :class:`~h2loop.studies.sweep_case.Computation` reading the steps before it,
+because the later runs need what the earlier ones found: the model and its steady map, the pairing analysis,
+the open-loop steps (section 3) and their tuning, the optimisation tuner (from the SIMC gains), the
+reachability of the targets, the set-point and disturbance tests (with Table 3's and the tuned gains) and
+structure 1 from the operating points. Each step's simulations are declared cases (:mod:`.cases`) run two at a
+time (:func:`.cases.run_all`).
 """
 
 from __future__ import annotations
 
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 from ...systems import reformer as ref
 from ..base import Study
+from ..sweep_case import Computation
 from . import (
     claims,
     comparison,
@@ -29,18 +28,12 @@ from . import (
 )
 from . import optimise as opt
 from . import tuning as tn
-from .cases import FULL, QUICK, Setup, run
+from .cases import FULL, QUICK, Setup, run_all
 from .model import SOLVER, context
 from .results import Results, StructureTests, Tests
 from .summary import summary
 
 __all__ = ["Garcia2012"]
-
-
-def _each(fn, items) -> dict:
-    """``{item: fn(item)}``, two at a time on two threads, in the items' order."""
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        return dict(zip(items, pool.map(fn, items), strict=True))
 
 
 class Garcia2012(Study):
@@ -50,94 +43,81 @@ class Garcia2012(Study):
     title = "García et al. (2012): decentralised PI control of an ethanol steam reformer"
     causes = comparison.CAUSES
 
-    def __init__(self, quick: bool = False):
-        super().__init__(quick)
-        self._contexts: dict = {}
-
     @property
     def setup(self) -> Setup:
         return QUICK if self.quick else FULL
 
-    def context(self, params):
-        """The study's :class:`~.model.Context` of ``params`` (built once)."""
-        if id(params) not in self._contexts:
-            self._contexts[id(params)] = (params, context(params))
-        return self._contexts[id(params)][1]
+    def cases(self, params) -> tuple[Computation, ...]:
+        """The steps of the study in order (module docstring); each reads the results of those before it."""
+        s = self.setup
+        return (
+            Computation("model", lambda runs, p: context(p), "steady state, gain matrix, the 30 pairings"),
+            Computation("controllability", lambda runs, p: controllability.analyse(runs["model"])),
+            Computation("open-loop steps", self._open_loop, "open-loop steps (pure delay, FOPDT fits)"),
+            Computation("tuning", lambda runs, p: {k: tn.tune(runs["model"], k, runs["open-loop steps"][1])
+                                                   for k in s.structures}),
+            Computation("optimised", self._optimise, "optimisation tuner (ISE + λ·effort, Nelder-Mead from SIMC)"),
+            Computation("reachability", lambda runs, p: reachability.targets(runs["model"], runs["controllability"].G),
+                        "reachability of the published targets"),
+            Computation("closed loops", self._closed_loops, "closed loops: published and tuned gains, disturbances"),
+            Computation("operating points", self._operating_points, "structure 1 from OP1-OP4"),
+        )
 
-    def system(self, params):
-        """The reformer under the decentralised PI of ``controller.structure`` (:func:`h2loop.systems.reformer.build`);
-        each case of the study brings its own (:class:`~.cases.LoopCase`)."""
-        return ref.build(params)
+    def _open_loop(self, runs, params):
+        """The +10 % F_E step (alone: it compiles the loop the +1 % steps reuse), then the +1 % steps two at a
+        time: ``(the +10 % step, {input: its +1 % step})``."""
+        ctx, s = runs["model"], self.setup
+        delay = run_all([tn.delay_case(ctx, s.open_loop)])[tn.DELAY_CASE]
+        steps = run_all(tn.step_cases(ctx, s.step_inputs(), s.open_loop))
+        return (tn.step_of(delay.trajectory, 0.10),
+                {n: tn.step_of(steps[f"step {n} +1 %"].trajectory, 0.01) for n in s.step_inputs()})
 
-    def cases(self, params) -> tuple:
-        """The cases the parameter set alone defines: the pure-delay step, the +1 % steps of the tuning, the
-        set-point tests with Table 3's gains and structure 1 from the operating points."""
-        ctx, s = self.context(params), self.setup
-        out = [tn.delay_case(ctx, s.open_loop), *tn.step_cases(ctx, s.step_inputs(), s.open_loop)]
-        out += [setpoint.case(ctx, k, "Table 3", ref.gains(params, k), s.scenario(k)) for k in s.structures]
-        out += [operating_points.case(ctx, label, s.scenario(1)) for label in list(operating_points.OPS)[:s.ops]]
-        return tuple(out)
-
-    def tuned_cases(self, params, tuning, optimised) -> tuple:
-        """The cases of h2loop's gains: the set-point tests with the SIMC and the optimised gains and the
-        disturbance tests (SIMC gains)."""
-        ctx, s, out = self.context(params), self.setup, []
-        for k in s.structures:
-            out += [setpoint.case(ctx, k, "h2loop SIMC", tuning[k].gains, s.scenario(k)),
-                    setpoint.case(ctx, k, "h2loop optimised", optimised[k].gains, s.scenario(k))]
-        out += [disturbance.case(ctx, k, tuning[k].gains, s.scenario(k)["duration"]) for k in s.structures]
-        return tuple(out)
-
-    def _run_all(self, cases) -> dict:
-        """``{case name: (trajectory, wall time [s], case)}``."""
-        def one(case):
-            t0 = time.perf_counter()
-            return run(case), time.perf_counter() - t0, case
-
+    def _optimise(self, runs, params) -> dict:
+        ctx, s, tuning = runs["model"], self.setup, runs["tuning"]
+        # the five structures share one compiled loop (pairing.PairingPI): compile it once here, before two
+        # threads would both miss the cache and compile it twice
+        opt.cost(ctx, s.structures[0], tuning[s.structures[0]].gains)
         with ThreadPoolExecutor(max_workers=2) as pool:
-            return {c.name: v for c, v in zip(cases, pool.map(one, cases), strict=True)}
+            out = pool.map(lambda k: opt.optimise(ctx, k, tuning[k].gains, s.evaluations), s.structures)
+            return dict(zip(s.structures, out, strict=True))
 
-    def run(self, progress=None, folder=None):
-        """Run the stages (module docstring): ``(results, parameter set)``."""
-        say = progress or (lambda step: None)
-        params, s = self.parameters(), self.setup
-        say("steady state, gain matrix, the 30 pairings")
-        ctx = self.context(params)
-        ctrl = controllability.analyse(ctx)
-        say("open-loop steps (pure delay, FOPDT fits)")
-        first = self.cases(params)
-        runs = self._run_all(first)
-        steps = {n: tn.step_of(runs[f"step {n} +1 %"][0], 0.01) for n in s.step_inputs()}
-        tuning = {k: tn.tune(ctx, k, steps) for k in s.structures}
-        say("optimisation tuner (ISE + λ·effort, Nelder-Mead from SIMC)")
-        opt.cost(ctx, s.structures[0], tuning[s.structures[0]].gains)  # compile the shared loop once
-        optimised = _each(lambda k: opt.optimise(ctx, k, tuning[k].gains, s.evaluations), s.structures)
-        say("reachability of the published targets")
-        reach = reachability.targets(ctx, ctrl.G)
-        say("closed loops: published and tuned gains, disturbances")
-        runs |= self._run_all(self.tuned_cases(params, tuning, optimised))
-        t2 = tn.pure_delay(ctx, tn.step_of(runs[tn.DELAY_CASE][0], 0.10))
-        results = Results(s, params, ctx.y0, ctx.u0, ctrl, t2, tuning, optimised, reach, self.analyse(runs, params))
-        return results, params
+    def _closed_loops(self, runs, params) -> dict:
+        """Each structure's set-point tests (Table 3, SIMC, optimised gains) and disturbance test (SIMC)."""
+        ctx, s, tuning, optimised = runs["model"], self.setup, runs["tuning"], runs["optimised"]
+        cases = []
+        for k in s.structures:
+            sc = s.scenario(k)
+            gains = (ref.gains(params, k), tuning[k].gains, optimised[k].gains)
+            cases += [setpoint.case(ctx, k, label, g, sc) for label, g in zip(setpoint.GAIN_SETS, gains, strict=True)]
+            cases.append(disturbance.case(ctx, k, tuning[k].gains, sc["duration"]))
+        return run_all(cases)
 
-    def analyse(self, runs, params) -> Tests:
-        """The set-point, disturbance and operating-point tests measured from ``runs`` (case name →
-        (trajectory, wall time, case))."""
-        ctx, s = self.context(params), self.setup
+    def _operating_points(self, runs, params) -> dict:
+        ctx, s = runs["model"], self.setup
+        return run_all(operating_points.case(ctx, label, s.scenario(1)) for label in list(operating_points.OPS)[:s.ops])
+
+    def analyse(self, runs, params) -> Results:
+        """The typed results of the steps (``runs``: step name → its result)."""
+        ctx, s = runs["model"], self.setup
+        return Results(s, params, ctx.y0, ctx.u0, runs["controllability"],
+                       tn.pure_delay(ctx, runs["open-loop steps"][0]), runs["tuning"], runs["optimised"],
+                       runs["reachability"], self._tests(ctx, runs["closed loops"], runs["operating points"]))
+
+    def _tests(self, ctx, closed_runs, op_runs) -> Tests:
+        """The set-point, disturbance and operating-point tests measured from their runs (case name → CaseRun)."""
+        s = self.setup
         closed, dist, traj, wall = {}, {}, {}, {}
         for k in s.structures:
             sc = s.scenario(k)
-            tests = []
-            for label in setpoint.GAIN_SETS:
-                tr, _, case = runs[f"setpoint S{k} {label}"]
-                tests.append(setpoint.measure(ctx, tr, k, sc, case.gains))
-            closed[k] = StructureTests(*tests)
-            traj[k] = {label: runs[f"setpoint S{k} {label}"][0] for label in setpoint.GAIN_SETS[:2]}
-            wall[k] = runs[f"setpoint S{k} h2loop optimised"][1]
-            dist[k] = disturbance.measure(runs[f"disturbance S{k}"][0], k, sc["duration"])
+            named = {label: closed_runs[f"setpoint S{k} {label}"] for label in setpoint.GAIN_SETS}
+            closed[k] = StructureTests(*(setpoint.measure(ctx, r.trajectory, k, sc, r.case.gains)
+                                         for r in named.values()))
+            traj[k] = {label: named[label].trajectory for label in setpoint.GAIN_SETS[:2]}
+            wall[k] = named["h2loop optimised"].wall_s
+            dist[k] = disturbance.measure(closed_runs[f"disturbance S{k}"].trajectory, k, sc["duration"])
         ops, op_traj = {}, {"nominal": traj[1]["Table 3"]}
         for label in list(operating_points.OPS)[:s.ops]:
-            op_traj[label] = runs[f"op {label}"][0]
+            op_traj[label] = op_runs[f"op {label}"].trajectory
             ops[label] = operating_points.measure_op(ctx, op_traj[label], label, s.scenario(1))
         ops["nominal"] = closed[1].table3
         return Tests(closed, dist, ops, traj, op_traj, wall)
@@ -156,11 +136,11 @@ class Garcia2012(Study):
     def report(self, results, rows, figs):
         return report.build(self, results, rows, figs, claims.claims(results))
 
-    def settings(self, params):
-        return {"parameter set": params.name, "solver": f"{SOLVER.method} (rtol {SOLVER.rtol:g}, atol "
-                f"{SOLVER.atol:g}), PI sample time 1 s", "nodes per stage": self.context(params).plant.nodes,
-                "quick": self.quick}
-
     def summary(self, results) -> dict:
         """``summary.json``: every result (:func:`.summary.summary`)."""
         return summary(results, claims.claims(results))
+
+    def settings(self, params):
+        return {"parameter set": params.name, "solver": f"{SOLVER.method} (rtol {SOLVER.rtol:g}, atol "
+                f"{SOLVER.atol:g}), PI sample time 1 s", "nodes per stage": int(params["plant.nodes"]),
+                "quick": self.quick}
