@@ -19,6 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ...core import Scenario, Steps
+from ...core.errors import H2loopError
 from ...systems import reformer as ref
 from ...systems.base import System
 from ..case import Case, CaseRun, run_case
@@ -140,6 +141,8 @@ def loop_case(ctx: Context, name: str, structure: int, gains, duration: float, r
 
 def run(case: LoopCase) -> CaseRun:
     """Run ``case`` on its own system (:func:`~h2loop.studies.case.run_case`: one :func:`h2loop.sim.simulate`)."""
+    if case.system is None:
+        raise H2loopError(f"case {case.name!r} has no system (build it with step_case or loop_case)")
     return run_case(lambda params: case.system, None, case)
 
 
