@@ -110,7 +110,7 @@ def main(n_eval: int = 1 << 20, chunk: int = 16384, n_side: int = 22):
                        max_diff=float(np.max(np.abs(ks - np.asarray(kp[:n_sk]))))))
 
     from h2loop.studies import maghfiroh2020 as study
-    from h2loop.studies.maghfiroh2020_pareto import fuzzy_designs
+    from h2loop.studies.maghfiroh2020.pareto import fuzzy_designs
     from h2loop.systems.conveyor import build
 
     s = build(h2loop.params.load("maghfiroh2020").with_overrides({"controller.type": "fuzzy_pid"}))
