@@ -125,20 +125,14 @@ def _initial_carry(plant, controllers, signals, pp, cps, plan: Plan, solver, che
     return carry
 
 
-def _run(plant, controllers, signals, pp, cps, plan: Plan):
-    solver = plan.solver.batched() if plan.batched else plan.solver
-    if isinstance(solver, PlantTicks):  # the plant's own scheme samples the scenario's signals itself
-        solver = solver.with_signals(signals)
+def _tick(plant, plan: Plan, solver, update, pp, check_rows: bool):
+    """``tick_fn(carry, n) -> (carry, row)``: one tick of the loop (steps 1-5 of the module doc)."""
     tick, red = plan.tick, plan.reductions
-    update = _updater(plant, controllers, signals, pp, cps, plan)
-    # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
-    # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
-    check_rows = isinstance(solver, RK4) and plan.log_every == 1 and red is None
 
     def tick_fn(c: LoopCarry, n):
         u, held, cstates, row = update(n, c.x, c.u, c.held, c.cstates)
         x1, sstate, st = solver.advance(plant, n * tick, tick, c.x, u, pp, c.solver)
-        acc = None if red is None else rd.acc_update(red, c.acc, row, tick, n)
+        acc = None if red is None else rd.acc_update(red, c.acc, rd.derive(plant, red, row, pp), tick, n)
         if check_rows:
             return LoopCarry(x1, u, held, cstates, sstate, None, None, acc), row
         bad = jnp.where(jnp.all(jnp.isfinite(x1)), SolverStatus.OK, SolverStatus.NONFINITE)
@@ -147,6 +141,24 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
         return LoopCarry(x1, u, held, cstates, sstate, jnp.maximum(c.status, st), fail, acc), \
             (row if red is None else None)
 
+    return tick_fn
+
+
+def _solver(plan: Plan, signals):
+    solver = plan.solver.batched() if plan.batched else plan.solver
+    if isinstance(solver, PlantTicks):  # the plant's own scheme samples the scenario's signals itself
+        solver = solver.with_signals(signals)
+    return solver
+
+
+def _run(plant, controllers, signals, pp, cps, plan: Plan):
+    solver = _solver(plan, signals)
+    tick, red = plan.tick, plan.reductions
+    update = _updater(plant, controllers, signals, pp, cps, plan)
+    # Fixed-step RK4 cannot fail by itself, so with every tick logged the finiteness of the state is checked
+    # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
+    check_rows = isinstance(solver, RK4) and plan.log_every == 1 and red is None
+    tick_fn = _tick(plant, plan, solver, update, pp, check_rows)
     carry = _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows)
     carry, rows = _scan(tick_fn, carry, plan)
     *_, last = update(jnp.asarray(plan.n_ticks), carry.x, carry.u, carry.held, carry.cstates)
@@ -162,35 +174,41 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
         rows = rows if check_rows else jnp.concatenate([rows, last[None, :]], axis=0)
         finite = jnp.all(jnp.isfinite(rows))
     else:
-        acc = rd.acc_update(red, carry.acc, last, tick, plan.n_ticks)
+        acc = rd.acc_update(red, carry.acc, rd.derive(plant, red, last, pp), tick, plan.n_ticks)
         values = rd.acc_values(red, acc, plan.n_ticks * tick)
         finite = jnp.all(jnp.isfinite(values))
     status = jnp.maximum(status, jnp.where(finite, SolverStatus.OK, SolverStatus.NONFINITE).astype(jnp.int32))
     return rows, status, fail, values
 
 
-def _scan(tick_fn, carry, plan: Plan):
-    """Run ``tick_fn`` over the ticks ``0 … N−1``; return the carry and the logged rows (None when reducing)."""
+def _scan(tick_fn, carry, plan: Plan, n0=0):
+    """Run ``tick_fn`` over the ticks ``n0 … n0 + N−1``; return the carry and the logged rows (None when
+    reducing)."""
     L = plan.log_every
     B = _ticks_per_block(plan)
     if plan.reductions is not None or (L == 1 and not B):
-        return jax.lax.scan(tick_fn, carry, jnp.arange(plan.n_ticks))
+        return jax.lax.scan(tick_fn, carry, _shift(n0, jnp.arange(plan.n_ticks)))
     if L == 1:
         def ticks(carry, b):
-            return jax.lax.scan(tick_fn, carry, b * B + jnp.arange(B))
+            return jax.lax.scan(tick_fn, carry, _shift(n0, b * B + jnp.arange(B)))
 
         carry, rows = jax.lax.scan(ticks, carry, jnp.arange(plan.n_ticks // B))
         return carry, rows.reshape(plan.n_ticks, len(plan.columns))
 
     def block(carry, b):
         def inner(c, j):
-            c2, row = tick_fn(c[0], b * L + j)
+            c2, row = tick_fn(c[0], _shift(n0, b * L + j))
             return (c2, jnp.where(j == 0, row, c[1])), None
 
         (carry, row), _ = jax.lax.scan(inner, (carry, jnp.zeros(len(plan.columns))), jnp.arange(L))
         return carry, row
 
     return jax.lax.scan(block, carry, jnp.arange(plan.n_ticks // L))
+
+
+def _shift(n0, n):
+    """Tick indices ``n`` offset by ``n0`` (a segment's first tick; the unsegmented loop adds nothing)."""
+    return n if isinstance(n0, int) and n0 == 0 else n0 + n
 
 
 def _ticks_per_block(plan: Plan) -> int:

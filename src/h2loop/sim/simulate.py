@@ -20,6 +20,7 @@ from ..core.trajectory import Trajectory
 from .checks import check_params, check_signals
 from .engine import STATUS_MESSAGES, run
 from .plan import make_plan
+from .segments import check_segment, run_segments
 from .solvers import PlantTicks, from_options
 
 __all__ = ["simulate", "batch", "stack", "status_message"]
@@ -88,7 +89,7 @@ def _prepare(plant, controller, scenario, plant_params, controller_params):
 
 
 def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_params=None,
-             controller_params=None) -> Trajectory:
+             controller_params=None, segment: int | None = None) -> Trajectory:
     """Simulate ``plant`` under ``controller`` (one, several, or ``None``) through ``scenario``.
 
     Parameters
@@ -100,6 +101,10 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
     scenario : Scenario
     plant_params, controller_params : pytree, optional
         Numbers to use instead of ``plant.params`` / each controller's ``params`` (same structure).
+    segment : int, optional
+        Run the loop as repeated calls of one compiled program of this many base ticks (a multiple of the
+        ticks between logged rows), so that runs of any duration share one compilation
+        (:mod:`h2loop.sim.segments`); results as without it, within the solver's tolerance.
 
     Returns
     -------
@@ -136,9 +141,13 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
         raise H2loopError("simulate() needs a scenario")
     ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
     t0 = time.perf_counter()
-    rows, status, fail = _run_single(plant, ctrls, dict(scenario.signals), pp, cps, plan)
-    rows = np.asarray(rows)
-    status, fail = int(status), int(fail)
+    if segment is None:
+        rows, status, fail = _run_single(plant, ctrls, dict(scenario.signals), pp, cps, plan)
+        rows = np.asarray(rows)
+        status, fail = int(status), int(fail)
+    else:
+        rows, status, fail = run_segments(plant, ctrls, dict(scenario.signals), pp, cps, plan,
+                                          check_segment(segment, plan))
     wall = time.perf_counter() - t0
     if status:
         when = f" at t = {fail * plan.tick:g} s" if fail >= 0 else ""
