@@ -47,3 +47,40 @@ def test_bad_reduction_requests_name_the_problem():
         batch_reduce(plant, pid, sc, {"pp": "max"}, controller_params=designs)
     with pytest.raises(ParameterError, match="did you mean 'max'"):
         batch_reduce(plant, pid, sc, {"p [-]": "maxx"}, controller_params=designs)
+
+
+def _window(t, a, b):
+    eps = 1e-9 * max(1.0, abs(b))
+    return (t >= a - eps) & (t < b - eps)
+
+
+def test_windowed_and_sample_mean_reductions_equal_numpy_over_the_logged_rows():
+    """Oracle: np.max/np.min/np.mean over the logged samples inside each window [a, b) (and over all samples for
+    the sample mean), per design, to 1e-12; the whole-run reductions unchanged beside them."""
+    plant, pid, sc, designs = _setup()
+    tr = batch(plant, pid, sc, controller_params=designs)
+    spec = {"p [-]": ("max", ("max", 0.5, 1.5), ("min", 1.0, 3.0), ("sample_mean", 2.0, 3.0), "sample_mean"),
+            "u [-]": [("sample_mean", 0.0, 0.51)]}
+    red = batch_reduce(plant, pid, sc, spec, controller_params=designs)
+    t, p, u = tr.t[0], tr["p [-]"], tr["u [-]"]
+    np.testing.assert_allclose(red["p [-]", "max"], p.max(axis=1), rtol=1e-12)
+    np.testing.assert_allclose(red["p [-]", "max", 0.5, 1.5], p[:, _window(t, 0.5, 1.5)].max(axis=1), rtol=1e-12)
+    np.testing.assert_allclose(red["p [-]", "min", 1.0, 3.0], p[:, _window(t, 1.0, 3.0)].min(axis=1), rtol=1e-12)
+    np.testing.assert_allclose(red["p [-]", "sample_mean", 2.0, 3.0], p[:, _window(t, 2.0, 3.0)].mean(axis=1),
+                               rtol=1e-12)
+    np.testing.assert_allclose(red["p [-]", "sample_mean"], p.mean(axis=1), rtol=1e-12)
+    assert _window(t, 0.0, 0.51).sum() == 26  # t = 0, 0.02, ..., 0.50
+    np.testing.assert_allclose(red["u [-]", "sample_mean", 0.0, 0.51], u[:, _window(t, 0.0, 0.51)].mean(axis=1),
+                               rtol=1e-12, atol=1e-15)
+
+
+def test_bad_windows_name_the_problem():
+    """Oracle: boundary validation of windows (shape, order, a window with no sample of the run)."""
+    plant, pid, sc, designs = _setup()
+    for bad in [("max", 2.0, 1.0), ("integral", 0.0, 1.0), ("max", 0.0, float("nan")), ("max", True, 1.0)]:
+        with pytest.raises(ParameterError, match=r"\(op, a, b\)"):
+            batch_reduce(plant, pid, sc, {"p [-]": [bad]}, controller_params=designs)
+    with pytest.raises(ParameterError, match="one of max, min"):
+        batch_reduce(plant, pid, sc, {"p [-]": ("max", "0", 1.0)}, controller_params=designs)
+    with pytest.raises(ParameterError, match="at least one sample"):
+        batch_reduce(plant, pid, sc, {"p [-]": [("max", 3.5, 4.0)]}, controller_params=designs)

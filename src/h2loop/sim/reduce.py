@@ -11,10 +11,10 @@ import jax
 import numpy as np
 
 from ..core.compiler import ENGINE_COMPILER_OPTIONS
-from ..core.errors import H2loopError
+from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario
 from .engine import STATUS_MESSAGES, run_reduced
-from .reductions import make_reductions
+from .reductions import make_reductions, plant_output_labels, window_bounds
 from .simulate import _prepare
 
 __all__ = ["batch_reduce", "Reduced"]
@@ -27,7 +27,8 @@ class Reduced:
     Attributes
     ----------
     values : dict
-        ``{(column label, reduction): array of shape (N,)}``, e.g. ``values["speed [m/s]", "max"]``.
+        ``{(column label, reduction): array of shape (N,)}``, e.g. ``values["speed [m/s]", "max"]``; a windowed
+        one under ``(label, reduction, a, b)``.
     status : numpy.ndarray
         Per design, a :class:`~h2loop.core.SolverStatus` code (0 = ok); a failed design's values are NaN.
     meta : dict
@@ -51,6 +52,16 @@ def _run(plant, controllers, signals, pp, cps, plan, axes):
     return jax.vmap(lambda a, b: run_reduced(plant, controllers, signals, a, b, plan), in_axes=axes)(pp, cps)
 
 
+def _check_windows(red, plan) -> None:
+    """Refuse a window that holds no sample of the run (its max, min or mean would not exist)."""
+    t = np.arange(plan.n_ticks + 1) * plan.tick
+    for key, w in zip(red.keys, red.windows, strict=True):
+        a, b = window_bounds(w)
+        if not np.any((t >= a) & (t < b)):
+            raise ParameterError(f"reductions[{key[0]!r}]", key[1:], f"a window holding at least one sample time "
+                                 f"of the run (0 ... {plan.n_ticks * plan.tick:g} s every {plan.tick:g} s)")
+
+
 def batch_reduce(plant, controller=None, scenario: Scenario | None = None, reductions: Mapping | None = None, *,
                  plant_params=None, controller_params=None) -> Reduced:
     """Run N designs at once (as :func:`~h2loop.sim.batch`) and return only the requested reductions.
@@ -61,8 +72,10 @@ def batch_reduce(plant, controller=None, scenario: Scenario | None = None, reduc
         As for :func:`~h2loop.sim.batch` (a leading axis of length N on the batched parameters).
     reductions : mapping
         ``{column label: reduction or sequence of reductions}``, each one of ``"max"``, ``"min"``, ``"mean"``,
-        ``"final"``, ``"integral"`` over every tick's sample (definitions in :mod:`h2loop.sim.reductions`),
-        e.g. ``{"speed [m/s]": ("max", "mean"), "stack power [W]": "integral"}``. The scenario's
+        ``"final"``, ``"integral"``, ``"sample_mean"`` over every tick's sample, or ``(op, a, b)`` for a max,
+        min or sample mean over the window ``[a, b)`` [s] (definitions in :mod:`h2loop.sim.reductions`),
+        e.g. ``{"speed [m/s]": ("max", ("sample_mean", 110.0, 120.0)), "stack power [W]": "integral"}``. A
+        column is a logged one or any output of the plant (evaluated in the loop). The scenario's
         ``log_interval`` is ignored: no rows are logged.
 
     Returns
@@ -76,7 +89,8 @@ def batch_reduce(plant, controller=None, scenario: Scenario | None = None, reduc
         raise H2loopError("batch_reduce() needs batched plant_params and/or controller_params")
     scenario = dataclasses.replace(scenario, log_interval=None)
     ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
-    red = make_reductions(reductions, plan.columns)
+    red = make_reductions(reductions, plan.columns, plant_output_labels(plant))
+    _check_windows(red, plan)
     plan = dataclasses.replace(plan, batched=True, reductions=red)
     axes = (0 if plant_params is not None else None, 0 if controller_params is not None else None)
     t0 = time.perf_counter()
