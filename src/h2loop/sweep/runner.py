@@ -20,6 +20,7 @@ from ..io.run import prepare
 from ..sim import batch, stack, status_message
 from .bound import all_bound, bound_chunk
 from .designs import design_key
+from .reduced import reduced_scores, reduction_plan
 
 __all__ = ["run_chunk", "flatten_metrics"]
 
@@ -69,8 +70,12 @@ def _design_params(spec, ref, design):
     return _params_of(system), (own.signals, own.initial_state)
 
 
-def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
-    """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design."""
+def run_chunk(spec, chunk: list[dict], ref=None, reduce: bool = True) -> list[dict]:
+    """Simulate ``chunk`` (a list of designs) of sweep ``spec``; return one result row per design.
+
+    ``reduce``: compute the kept metrics inside the loop where the sweep allows it (:mod:`.reduced`); False
+    logs every tick and scores the rows (the same numbers, for comparison).
+    """
     ref_system, scenario = prepare(spec.base) if ref is None else ref
     fingerprint = spec.fingerprint
     if all_bound(ref_system, chunk):  # only bound numbers vary: stacked in one pass
@@ -80,15 +85,21 @@ def run_chunk(spec, chunk: list[dict], ref=None) -> list[dict]:
     if not valid:
         return rows
     pp, cps = trees
-    traj = batch(ref_system.plant, ref_system.controllers, scenario, plant_params=pp,
-                 controller_params=cps if ref_system.controllers else None)
     keep = spec.keep
-    scores = _batch_scores(ref_system, traj, pp, keep.trajectories)
+    metric_plan = reduction_plan(ref_system, scenario, keep) if reduce else None
+    if metric_plan is not None:  # the metrics computed in the loop: no rows
+        metrics_all, status, fail_time = reduced_scores(ref_system, scenario, metric_plan, pp, cps)
+        scores = (metrics_all, {})
+    else:
+        traj = batch(ref_system.plant, ref_system.controllers, scenario, plant_params=pp,
+                     controller_params=cps if ref_system.controllers else None)
+        status, fail_time = np.asarray(traj.status), traj.meta["fail_time [s]"]
+        scores = _batch_scores(ref_system, traj, pp, keep.trajectories)
     for j, i in enumerate(valid):
         row = rows[i]
-        code = int(np.asarray(traj.status)[j])
+        code = int(status[j])
         if code:
-            t_fail = traj.meta["fail_time [s]"][j]
+            t_fail = fail_time[j]
             when = f" at t = {t_fail:g} s" if math.isfinite(t_fail) else ""
             row.update(status="failed", message=f"simulation failed{when}: {status_message(code)}")
             continue

@@ -43,6 +43,12 @@ class System:
         ``postprocess_batch(trajectory, plant_params) -> trajectory`` (columns and parameters with a leading
         design axis) and ``summarize_batch(trajectory) -> dict`` of arrays over the designs. Design ``i`` of
         their results must equal ``postprocess`` / ``summarize`` of design ``i`` alone.
+    reductions : callable, optional
+        ``reductions(duration) -> {metric: (keys, combine)}``: metrics of :attr:`summarize_batch` that are
+        functions of running reductions (:func:`h2loop.sim.batch_reduce` keys such as ``("speed [m/s]",
+        "max")``), ``combine(*values)`` giving the metric from the keys' values; sweeps that keep only such
+        metrics (and ``final/<column>``) compute them inside the loop instead of logging every tick. Each
+        must equal :attr:`summarize_batch`'s metric of the same name on the logged samples.
     binding : Binding, optional
         Which parameter-set keys feed which leaves of the plant's and the controllers' ``params`` (from the
         components' declared parameters): a design of those keys is applied to the built system without
@@ -58,6 +64,7 @@ class System:
     postprocess: Callable[[Trajectory], Trajectory] | None = None
     postprocess_batch: Callable[[Trajectory, object], Trajectory] | None = None
     summarize_batch: Callable[[Trajectory], dict] | None = None
+    reductions: Callable[[float], dict] | None = None
     binding: Binding | None = None
 
     @property

@@ -23,7 +23,8 @@ from ..models.ebike import COMPONENTS, ebike
 from ..sim.outputs import output_columns
 from .base import System
 
-__all__ = ["build", "binding", "summarize", "metrics", "slope_staircase", "with_outputs", "WINDOWS", "OVERVIEW"]
+__all__ = ["build", "binding", "summarize", "metrics", "metric_reductions", "slope_staircase", "with_outputs",
+           "WINDOWS", "OVERVIEW"]
 
 WINDOWS = {"flat": (35.0, 40.0), "grade 1.7 %": (75.0, 80.0), "grade 2.6 %": (115.0, 120.0),
            "sweep": (110.0, 120.0)}
@@ -58,7 +59,8 @@ def build(params) -> System:
     return System(plant, (ctrl,), {"grade": Constant(0.0)}, overview=OVERVIEW, summarize=summarize,
                   postprocess=lambda traj: with_outputs(traj, plant),
                   postprocess_batch=lambda traj, pp: with_outputs(traj, plant, pp),
-                  summarize_batch=lambda traj: metrics(traj.columns), binding=binding())
+                  summarize_batch=lambda traj: metrics(traj.columns), reductions=metric_reductions,
+                  binding=binding())
 
 
 def with_outputs(traj: Trajectory, plant, params=None) -> Trajectory:
@@ -119,6 +121,40 @@ def metrics(columns, windows=None, flat_max_window=FLAT_MAX_WINDOW) -> dict:
             v_stage = np.mean(np.asarray(columns["speed [m/s]"])[..., m], axis=-1)
             out[f"speed drop {name} [-]"] = 1.0 - v_stage / vmax_flat
     return out
+
+
+def _one(v):
+    return v
+
+
+def _drop(v_stage, v_max_flat):
+    return 1.0 - v_stage / v_max_flat
+
+
+def metric_reductions(duration: float, windows=None, flat_max_window=FLAT_MAX_WINDOW) -> dict:
+    """:func:`metrics` as running reductions of a run of ``duration`` [s] logging every tick:
+    ``{metric: (keys, combine)}`` (:attr:`~h2loop.systems.base.System.reductions`).
+
+    The same definitions as :func:`metrics` over the samples: finals, maxima over all samples and over the flat
+    window, window means as sample means over ``[a, b)``, the speed drop from those two; windows the run does
+    not cover are left out, as there.
+    """
+    windows = WINDOWS if windows is None else windows
+    out = {f"final {key}": ((key, "final"),) for key in ("distance [m]", "speed [m/s]", "stack energy [J]",
+                                                         "hydrogen used [mol]")}
+    out |= {f"max {key}": ((key, "max"),) for key in ("speed [m/s]", "propulsion force [N]", "stack power [W]")}
+    flat = None
+    if duration >= flat_max_window[1] - 1e-9:
+        flat = ("speed [m/s]", "max", *map(float, flat_max_window))
+        out["max flat speed [30, 40) s [m/s]"] = (flat,)
+    for name, (a, b) in windows.items():
+        if duration < b - 1e-9:
+            continue
+        for key in MEANS:
+            out[f"mean {key.split(' [')[0]} {name} [{key.split('[')[1]}"] = ((key, "sample_mean", a, b),)
+        if flat is not None and name.startswith("grade"):
+            out[f"speed drop {name} [-]"] = (("speed [m/s]", "sample_mean", a, b), flat)
+    return {k: (keys, _one if len(keys) == 1 else _drop) for k, keys in out.items()}
 
 
 def summarize(traj) -> dict:
