@@ -81,9 +81,11 @@ def _parser() -> argparse.ArgumentParser:
     f.set_defaults(func=_cmd_fit)
 
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
-                       description="Reproduce all studies into one report and print where it is.")
+                       description="Reproduce all studies into one report and print where it is: the seed "
+                       "papers in full, the hybrid and ethanol-chain studies in their reduced form (`h2loop "
+                       "reproduce NAME` runs those in full).")
     d.add_argument("--out", default="results", help="output folder (default: results)")
-    d.add_argument("--quick", action="store_true", help="reduced runs")
+    d.add_argument("--quick", action="store_true", help="reduced runs of every study")
     d.set_defaults(func=_cmd_demo)
     from .route import add_route_parser
 
@@ -329,11 +331,11 @@ def _cmd_reproduce(args):
 
 def _cmd_demo(args):
     from ..io.outdir import check_out_dir
-    from .reproduce import reproduce
+    from .reproduce import demo_modes, reproduce
 
     check_out_dir(args.out)
     _enable_cache()
-    reproduce("all", args.out, quick=args.quick)
+    reproduce("all", args.out, quick=demo_modes(args.quick))
     return 0
 
 

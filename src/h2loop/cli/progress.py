@@ -75,8 +75,9 @@ def _clock(seconds: float) -> str:
 class StudyProgress:
     """A live line ``elapsed · ≈ remaining · study: step``, for the studies ``names`` run one after another."""
 
-    def __init__(self, console, names, quick: bool, estimates: Estimates):
-        self.names, self.quick, self.est = list(names), quick, estimates
+    def __init__(self, console, names, quick: bool | dict, estimates: Estimates):
+        """``quick``: the mode of every study, or ``{study: quick}`` (the main job mixes them)."""
+        self.names, self.modes, self.est = list(names), quick, estimates
         self.t_all = self.t_study = self.t_step = time.perf_counter()
         self.study, self.step, self.step_offset, self.steps = None, "starting", None, {}
         self.live = Live(console=console, refresh_per_second=4, transient=True, get_renderable=self._render)
@@ -99,24 +100,28 @@ class StudyProgress:
         now = time.perf_counter()
         self.step, self.t_step = step, now
         self.steps.setdefault(step, now - self.t_study)
-        self.step_offset = self.est.offset(self.study, self.quick, step)
+        self.step_offset = self.est.offset(self.study, self.quick(self.study), step)
 
     def finish(self) -> float:
         """The study ended: record its times; return its wall time [s]."""
         wall = time.perf_counter() - self.t_study
-        self.est.record(self.study, self.quick, wall, self.steps)
+        self.est.record(self.study, self.quick(self.study), wall, self.steps)
         return wall
 
     def remaining(self, now: float | None = None) -> float:
         """Estimated seconds until the last study ends."""
         now = time.perf_counter() if now is None else now
-        total = self.est.total(self.study, self.quick)
+        total = self.est.total(self.study, self.quick(self.study))
         if self.step_offset is not None:  # the last run's rest after this step, minus the time spent in it
             left = total - self.step_offset - (now - self.t_step)
         else:
             left = total - (now - self.t_study)
         later = self.names[self.names.index(self.study) + 1:] if self.study in self.names else []
-        return max(left, 0.0) + sum(self.est.total(n, self.quick) for n in later)
+        return max(left, 0.0) + sum(self.est.total(n, self.quick(n)) for n in later)
+
+    def quick(self, study: str) -> bool:
+        """Whether ``study`` runs in its reduced form (before the first study starts, ``study`` is None)."""
+        return bool(self.modes.get(study, False) if isinstance(self.modes, dict) else self.modes)
 
     def _render(self):
         """The line, times first (a narrow terminal cuts the step's name, not the clock)."""
