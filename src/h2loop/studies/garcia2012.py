@@ -241,7 +241,8 @@ def reproduce(out_dir, quick=False, progress=None) -> dict:
     return {
         "title": "García et al. (2012): decentralised PI control of an ethanol steam reformer",
         "settings": {"parameter set": ctx.params.name, "solver": f"{runs.SOLVER.method} (rtol "
-                     f"{runs.SOLVER.rtol:g}, atol {runs.SOLVER.atol:g}), PI sample time 1 s",
+                     f"{runs.SOLVER.rtol:g}, atol {runs.SOLVER.atol:g}; structure 5's closed loops "
+                     f"{runs.SOLVER_BY_STRUCTURE[5].method}), PI sample time 1 s",
                      "nodes per stage": ctx.plant.nodes, "quick": quick},
         "rows": table,
         "figures": [str(f) for f in figures],

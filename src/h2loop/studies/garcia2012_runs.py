@@ -38,7 +38,12 @@ __all__ = [
 
 INPUT_NAMES = tuple(v.name for v in INPUTS)
 OUTPUT_NAMES = ("F_H2", "F_CO")
-SOLVER = SolverOptions("rosenbrock", rtol=1e-6, atol=1e-10)
+SOLVER = SolverOptions("ros34pw2", rtol=1e-6, atol=1e-10)
+SOLVER_BY_STRUCTURE = {5: SolverOptions("rosenbrock", rtol=1e-6, atol=1e-10)}
+"""Structure 5's closed loop keeps ROS3: under ROS34PW2 it takes 6-7 steps per 1 s tick after about 1000 s (2.6 ms
+of CPU per tick against ROS3's 0.11 ms); ROS34PW2 is 2-6x faster than ROS3 on the other structures."""
+SEGMENT = 500
+"""Ticks per compiled segment (``simulate(..., segment=)``): runs of every length share one compiled loop."""
 
 
 @dataclasses.dataclass
@@ -156,7 +161,8 @@ def open_loop_step(ctx: Context, name: str, rel: float, duration: float):
         for i, n in enumerate(INPUT_NAMES)
     }
     cp = open_loop_params(_held(sig))
-    tr = simulate(ctx.plant, _controller(cp), Scenario(duration, sig, solver=SOLVER), controller_params=cp)
+    tr = simulate(ctx.plant, _controller(cp), Scenario(duration, sig, solver=SOLVER), controller_params=cp,
+                  segment=SEGMENT)
     return tr.t, np.asarray(tr["F_H2 [mol/s]"]), np.asarray(tr["F_CO [mol/s]"])
 
 
@@ -213,8 +219,9 @@ def closed_loop(ctx: Context, structure: int, gains, duration: float, refs=None,
     sig = _signals(sub, structure, refs, dist or {})
     cp = pairing_params(pi, _held(sig)) | {"u0": jnp.stack([cp[f"loop{i + 1}"]["u0"] for i in range(len(cp))])}
     tr = simulate(
-        ctx.plant, _controller(cp, pi.sample_time), Scenario(duration, sig, solver=SOLVER), plant_params=pp,
-        controller_params=cp
+        ctx.plant, _controller(cp, pi.sample_time),
+        Scenario(duration, sig, solver=SOLVER_BY_STRUCTURE.get(structure, SOLVER)), plant_params=pp,
+        controller_params=cp, segment=SEGMENT
     )
     return tr
 
