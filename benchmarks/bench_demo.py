@@ -1,4 +1,5 @@
-"""The main job: ``h2loop demo`` (all studies, full mode) with an empty compilation cache, as a user's first run.
+"""The main job: ``h2loop demo`` (the seed studies in full, h2loop's own studies in their reduced form:
+``h2loop.cli.reproduce.demo_modes``) with an empty compilation cache, as a user's first run.
 
 Workload: ``h2loop demo --out DIR`` as a subprocess with ``H2LOOP_CACHE_DIR`` pointing at a fresh, empty
 folder (every loop compiled in this run), then the same command again with that cache now warm (the second
