@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from h2loop.io.run import prepare
 from h2loop.sweep import load_sweep, read_results, run_sweep
@@ -50,6 +51,7 @@ def test_bicycle_metrics_in_the_loop_equal_the_logged_path(tmp_path):
                 assert a[k] == b[k], k
 
 
+@pytest.mark.slow
 def test_speed_drop_over_the_full_staircase_equals_the_logged_path(tmp_path):
     """Oracle: the logged path, on the 120 s slope staircase with PI speed control (the grade windows and the
     speed drops of the reference specification)."""
