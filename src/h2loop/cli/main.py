@@ -109,9 +109,11 @@ def _add_fit(sub):
 
 def _add_demo(sub):
     d = sub.add_parser("demo", help="the main job: reproduce all studies into one report",
-                       description="Reproduce all studies into one report and print where it is.")
+                       description="Reproduce all studies into one report and print where it is: the seed "
+                       "papers in full, the hybrid and ethanol-chain studies in their reduced form (`h2loop "
+                       "reproduce NAME` runs those in full).")
     d.add_argument("--out", default="results", help="output folder (default: results)")
-    _quick(d, "reduced runs")
+    _quick(d, "reduced runs of every study")
     d.set_defaults(func=_cmd_demo)
 
 
@@ -341,19 +343,21 @@ def _safe(name):
     return "".join(ch if ch.isalnum() else "_" for ch in name)
 
 
-def _cmd_reproduce(args, study=None):
-    """``h2loop reproduce STUDY``, ``h2loop study STUDY`` and (every study) ``h2loop demo``."""
+def _cmd_reproduce(args, study=None, quick=None):
+    """``h2loop reproduce STUDY``, ``h2loop study STUDY`` and (every study, ``quick`` per study) ``h2loop demo``."""
     from ..io.outdir import check_out_dir
     from .reproduce import reproduce
 
     check_out_dir(args.out)
     _enable_cache()
-    reproduce(study or args.study, args.out, quick=args.quick)
+    reproduce(study or args.study, args.out, quick=args.quick if quick is None else quick)
     return 0
 
 
 def _cmd_demo(args):
-    return _cmd_reproduce(args, "all")
+    from .reproduce import demo_modes
+
+    return _cmd_reproduce(args, "all", quick=demo_modes(args.quick))
 
 
 if __name__ == "__main__":

@@ -55,6 +55,9 @@ class Case:
         Replaces the scenario file's duration (e.g. a reduced run).
     section : str
         Where in the paper the case comes from ("Section 3.2, Figs. 4-6"), for the progress line and reports.
+    segment : int, optional
+        Ticks per compiled segment of a case without designs (``simulate(..., segment=)``): runs of every length
+        share one compiled loop.
     """
 
     name: str
@@ -68,6 +71,7 @@ class Case:
     controlled: bool = True
     duration: float | None = None
     section: str = ""
+    segment: int | None = None
 
     def __post_init__(self):
         if self.designs and self.controller_params is not None:
@@ -169,7 +173,9 @@ def run_case(build: Callable[[ParameterSet | None], System], params: ParameterSe
 
     def once():
         if pp is None and cps is None:
-            return sim.simulate(system.plant, ctrls, scenario)
+            return sim.simulate(system.plant, ctrls, scenario, segment=case.segment)
+        if case.segment is not None:
+            raise H2loopError(f"case {case.name!r}: segment applies to a case without designs")
         return sim.batch(system.plant, ctrls, scenario, plant_params=pp, controller_params=cps)
 
     if case.warm:

@@ -23,7 +23,7 @@ from ...core.errors import H2loopError
 from ...systems import reformer as ref
 from ...systems.base import System
 from ..case import Case, CaseRun, run_case
-from .model import INPUT_NAMES, SOLVER, Context
+from .model import INPUT_NAMES, SEGMENT, SOLVER, SOLVER_BY_STRUCTURE, Context
 from .pairing import PairingPI, open_loop_params, pairing_params
 
 __all__ = ["Setup", "FULL", "QUICK", "LoopCase", "step_case", "loop_case", "run", "run_all", "refs"]
@@ -108,7 +108,8 @@ def step_case(ctx: Context, name: str, input_: str, rel: float, duration: float,
     }
     cp = open_loop_params(_held(sig))
     system = System(ctx.plant, (PairingPI(cp, ref.REFERENCES, 1.0),))
-    return LoopCase(name, Scenario(duration, sig, solver=SOLVER), section=section, system=system)
+    return LoopCase(name, Scenario(duration, sig, solver=SOLVER), section=section, system=system,
+                    segment=SEGMENT)
 
 
 def loop_case(ctx: Context, name: str, structure: int, gains, duration: float, refs_=None, dist=None, u_op=None,
@@ -135,8 +136,9 @@ def loop_case(ctx: Context, name: str, structure: int, gains, duration: float, r
     sig = _signals(y0, u0, refs_, dist or {})
     cp = pairing_params(pi, _held(sig)) | {"u0": jnp.stack([cp[f"loop{i + 1}"]["u0"] for i in range(len(cp))])}
     system = System(plant, (PairingPI(cp, ref.REFERENCES, pi.sample_time),))
-    return LoopCase(name, Scenario(duration, sig, solver=SOLVER), section=section, system=system,
-                    structure=structure, gains=tuple(map(float, gains)))
+    solver = SOLVER_BY_STRUCTURE.get(structure, SOLVER)
+    return LoopCase(name, Scenario(duration, sig, solver=solver), section=section, system=system,
+                    structure=structure, gains=tuple(map(float, gains)), segment=SEGMENT)
 
 
 def run(case: LoopCase) -> CaseRun:

@@ -18,12 +18,19 @@ from ...models.reformer import march
 from ...models.reformer.reactor import INPUTS
 from ...systems import reformer as ref
 
-__all__ = ["Context", "context", "INPUT_NAMES", "OUTPUT_NAMES", "SOLVER", "NON_MANIPULATED"]
+__all__ = ["Context", "context", "INPUT_NAMES", "OUTPUT_NAMES", "SOLVER", "SOLVER_BY_STRUCTURE", "SEGMENT",
+           "NON_MANIPULATED"]
 
 INPUT_NAMES = tuple(v.name for v in INPUTS)
 """The six plant inputs: F_E, F_W, T_in, T_F1, T_F2, T_F3."""
 OUTPUT_NAMES = ("F_H2", "F_CO")
-SOLVER = SolverOptions("rosenbrock", rtol=1e-6, atol=1e-10)
+SOLVER = SolverOptions("ros34pw2", rtol=1e-6, atol=1e-10)
+"""ROS34PW2 keeps its Jacobian and step size across the 1 s ticks: 2-6x faster than ROS3 on structures 1-4."""
+SOLVER_BY_STRUCTURE = {5: SolverOptions("rosenbrock", rtol=1e-6, atol=1e-10)}
+"""Structure 5's closed loop keeps ROS3: under ROS34PW2 it takes 6-7 steps per 1 s tick after about 1000 s (2.6 ms
+of CPU per tick against ROS3's 0.11 ms), once both furnace temperatures saturate."""
+SEGMENT = 500
+"""Ticks per compiled segment (``simulate(..., segment=)``): runs of every length share one compiled loop."""
 """The solver of every run of the study."""
 NON_MANIPULATED = {s: tuple(n for n in INPUT_NAMES if n not in ref.STRUCTURES[s]) for s in ref.STRUCTURES}
 """The four inputs no loop of a structure writes (the disturbance tests step them)."""

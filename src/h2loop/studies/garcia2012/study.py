@@ -29,7 +29,7 @@ from . import (
 from . import optimise as opt
 from . import tuning as tn
 from .cases import FULL, QUICK, Setup, run_all
-from .model import SOLVER, context
+from .model import SOLVER, SOLVER_BY_STRUCTURE, context
 from .results import Results, StructureTests, Tests
 from .summary import summary
 
@@ -141,6 +141,7 @@ class Garcia2012(Study):
         return summary(results, claims.claims(results))
 
     def settings(self, params):
-        return {"parameter set": params.name, "solver": f"{SOLVER.method} (rtol {SOLVER.rtol:g}, atol "
-                f"{SOLVER.atol:g}), PI sample time 1 s", "nodes per stage": int(params["plant.nodes"]),
+        solver = (f"{SOLVER.method} (rtol {SOLVER.rtol:g}, atol {SOLVER.atol:g}; structure 5's closed loops "
+                  f"{SOLVER_BY_STRUCTURE[5].method}), PI sample time 1 s")
+        return {"parameter set": params.name, "solver": solver, "nodes per stage": int(params["plant.nodes"]),
                 "quick": self.quick}
