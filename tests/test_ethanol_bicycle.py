@@ -27,15 +27,31 @@ COLUMNS = ("time [s]", "ethanol feed [mol/s]", "water feed [mol/s]", "reformer H
 def test_initial_steady_state_matches_spec_reference():
     s = steady_chain(PS)
     sigma = PS["plant.reformer.scale"]
-    assert s["z"] == pytest.approx([0.356315, 0.320049], rel=2e-6)
-    assert sigma * s["tube inputs"][:2] == pytest.approx([7.6394e-4, 4.2042e-3], rel=1e-4)
-    assert s["reformer outlet"][0] == pytest.approx(3.55844e-3, rel=2e-6)
-    assert s["reformer outlet"][1] == pytest.approx(7.4621e-5, rel=2e-5)
-    assert s["air"] == pytest.approx(4.4418e-4, rel=2e-5)
-    assert PS["controller.stack_h2"] / s["reformer outlet"][0] == pytest.approx(0.64495, rel=2e-5)
+    # every figure to half a unit of its last printed digit
+    assert s["z"] == pytest.approx([0.356315, 0.320049], abs=5e-7)
+    f_e, f_w = sigma * s["tube inputs"][:2]
+    assert f_e == pytest.approx(7.6394e-4, abs=5e-9) and f_w == pytest.approx(4.2042e-3, abs=5e-8)
+    assert s["reformer outlet"][0] == pytest.approx(3.55844e-3, abs=5e-9)
+    assert s["reformer outlet"][1] == pytest.approx(7.4621e-5, abs=5e-10)
+    assert s["air"] == pytest.approx(4.4418e-4, abs=5e-9)
+    assert PS["controller.stack_h2"] / s["reformer outlet"][0] == pytest.approx(0.64495, abs=5e-6)
     n = s["buffer"]
-    assert n.sum() == pytest.approx(0.733033, rel=1e-6) and n[0] == pytest.approx(0.256621, rel=2e-6)
-    assert n[5] == pytest.approx(0.057713, rel=1e-5)
+    assert n.sum() == pytest.approx(0.733033, abs=5e-7) and n[0] == pytest.approx(0.256621, abs=5e-7)
+    assert n[5] == pytest.approx(0.057713, abs=5e-7)
+
+
+def test_derived_constants_keep_their_definitions():
+    """Oracle: the definitions of chain spec §5.5 and §3.5, which the spec prints rounded (0.0209703, 2.88e-5):
+    r_CO = 1.34e-4 / 6.39e-3 (garcia2012 Table 2), and p*_CO such that 10 ppm CO in 1 bar H2 at 0.5 A/cm²
+    costs 20 mV with b_CO = 0.0912 V. The reference values of §6 (F_CO,0 = 7.4621e-5) and §9 follow only from
+    the defining values (the rounded ones put the 1 h staircase's cumulative H2 1.5e-6 above them)."""
+    import math
+
+    assert PS["controller.reformer.co_ratio"] == pytest.approx(1.34e-4 / 6.39e-3, rel=1e-15)
+    b, p_star = PS["plant.stack.co_tafel_slope"], PS["plant.stack.co_reference_pressure"]
+    assert b * math.log(1.0 + 1e-5 / p_star * math.sqrt(0.5)) == pytest.approx(0.020, rel=1e-14)
+    assert p_star == pytest.approx(2.88e-5, abs=5e-8) and PS["controller.reformer.co_ratio"] == pytest.approx(
+        0.0209703, abs=5e-8)
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +101,7 @@ def test_supervisor_tick_by_hand():
     h2_ref = f[0] + 6.3e-3 * (2.0 - 1.4)
     e_ff = h2_ref / (f[0] / f_e0)
     f_e = e_ff + 0.020 * (h2_ref - y["reformer H2"])
-    f_w = e_ff * f_w0 / f_e0 - 3.2 * (0.0209703 * y["reformer H2"] - f[1])
+    f_w = e_ff * f_w0 / f_e0 - 3.2 * (1.34e-4 / 6.39e-3 * y["reformer H2"] - f[1])
     want = {"air to PrOx": air, "purge opening": min(u_ratio, 1.0), "H2 setpoint": h2_ref, "ethanol feed": f_e,
             "water feed": f_w, "PAS derate": 0.5}
     for k, v in want.items():
@@ -151,19 +167,45 @@ def test_coupling_error_against_the_single_solver_limit():
         assert coarse[key][-1] == pytest.approx(fine[key][-1], rel=2 * tol), key
 
 
+def _within_reference(m, ref):
+    """The spec's cumulative figures (strings as printed) to 1e-6 relative plus half a unit of the last digit."""
+    for k, v in ref.items():
+        mant = v.split("e")[0]
+        unit = 10.0 ** -len(mant.split(".")[1]) * (10.0 ** int(v.split("e")[1]) if "e" in v else 1.0)
+        assert abs(m[k] - float(v)) <= 0.5 * unit + 1e-6 * float(v), (k, m[k], v)
+
+
 @pytest.mark.slow
 def test_staircase_hour_matches_spec_reference():
     """Oracle: the spec §9 staircase column (independent implementation, 1e-6 relative on cumulative values)."""
     m = systems.build(PS).summarize(_cosim(systems.build(PS), 3600.0))
-    ref = {"final distance [m]": "36593.25", "final ethanol used [mol]": "4.89331", "final H2 produced [mol]":
-           "23.02185", "final H2 oxidised [mol]": "0.72472", "final H2 consumed [mol]": "14.98864",
-           "final H2 purged [mol]": "7.36229", "final stack energy [J]": "2.06606e6", "final wheel energy [J]":
-           "1.48475e6"}
-    # to the spec's last printed digit (half a unit of it) plus 2.5e-6 relative: h2loop's cumulative H2 and ethanol
-    # are 1.4e-6 to 1.9e-6 above the spec's values, which asks 1e-6 (a deviation reported in docs/models/chain.md)
-    for k, v in ref.items():
-        mant = v.split("e")[0]
-        unit = 10.0 ** -len(mant.split(".")[1]) * (10.0 ** int(v.split("e")[1]) if "e" in v else 1.0)
-        assert abs(m[k] - float(v)) <= 0.5 * unit + 2.5e-6 * float(v), k
-    assert m["ethanol per km [g/km]"] == pytest.approx(6.160, abs=6e-4)
-    assert m["derate time [s]"] == 15.0 and m["min PAS derate [-]"] == pytest.approx(0.864, abs=6e-4)
+    _within_reference(m, {
+        "final distance [m]": "36593.25", "final ethanol used [mol]": "4.89331", "final H2 produced [mol]":
+        "23.02185", "final H2 oxidised [mol]": "0.72472", "final H2 consumed [mol]": "14.98864",
+        "final H2 purged [mol]": "7.36229", "final stack energy [J]": "2.06606e6", "final wheel energy [J]":
+        "1.48475e6"})
+    assert m["ethanol per km [g/km]"] == pytest.approx(6.160, abs=5e-4)
+    assert m["derate time [s]"] == 15.0 and m["min PAS derate [-]"] == pytest.approx(0.864, abs=5e-4)
+
+
+@pytest.mark.slow
+def test_flat_hour_matches_spec_reference():
+    """Oracle: the spec §9 flat column (independent implementation, 1e-6 relative on cumulative values), and its
+    end state (p_B 2.0000, x_H2 0.35008, P_H2 0.70016 bar, CO 0.078 ppm; no derate)."""
+    from h2loop.core.signal import Constant
+
+    system = systems.build(PS)
+    traj = _cosim(system, 3600.0, {"grade": Constant(0.0)})
+    m = system.summarize(traj)
+    _within_reference(m, {
+        "final distance [m]": "36594.71", "final ethanol used [mol]": "2.76351", "final H2 produced [mol]":
+        "12.87282", "final H2 oxidised [mol]": "0.40492", "final H2 consumed [mol]": "8.30275",
+        "final H2 purged [mol]": "4.16516", "final stack energy [J]": "1.25127e6", "final wheel energy [J]":
+        "0.97988e6"})
+    assert m["ethanol per km [g/km]"] == pytest.approx(3.479, abs=5e-4)
+    c = traj.columns
+    end = {"buffer pressure [bar]": (2.0, 5e-5), "anode H2 fraction [-]": (0.35008, 5e-6),
+           "anode H2 pressure [bar]": (0.70016, 5e-6), "anode CO [ppm]": (0.078, 5e-4)}
+    for k, (v, tol) in end.items():
+        assert c[k][-1] == pytest.approx(v, abs=tol), k
+    assert m["derate time [s]"] == 0.0
