@@ -29,27 +29,59 @@ def tracked(layout: str) -> tuple[tuple[int, ...], ...]:
     return _TRACKED[layout]
 
 
+def _runs(idx) -> list[tuple[int, int]]:
+    """``idx`` (increasing) as runs of consecutive indices ``[(start, stop), ...]``."""
+    runs: list[list[int]] = []
+    for i in idx:
+        if runs and runs[-1][1] == i:
+            runs[-1][1] = i + 1
+        else:
+            runs.append([i, i + 1])
+    return [(a, b) for a, b in runs]
+
+
 def pack(X, layout: str):
-    """State vector from the three stage arrays ``X`` (shape (3, N, 8))."""
-    return jnp.concatenate([X[s][:, list(idx)].reshape(-1) for s, idx in enumerate(tracked(layout))])
+    """State vector from the three stage arrays ``X`` (shape (3, N, 8)).
+
+    Static slices and one concatenation (no gather): the right-hand side packs its derivatives on every call.
+    """
+    parts = []
+    for s, idx in enumerate(tracked(layout)):
+        cols = [X[s][:, a:b] for a, b in _runs(idx)]
+        parts.append((cols[0] if len(cols) == 1 else jnp.concatenate(cols, axis=1)).reshape(-1))
+    return jnp.concatenate(parts)
 
 
 def unpack(x, layout: str, N: int):
-    """The three full stage arrays (shape (3, N, 8)) from a state vector (passthrough filled in, spec §7)."""
-    tr = tracked(layout)
+    """The three full stage arrays (shape (3, N, 8)) from a state vector (passthrough filled in, spec §7).
+
+    Static slices, zero columns and the passthrough joined by concatenation (no scatter, no gather).
+    """
     out, off = [], 0
-    for s, idx in enumerate(tr):
+    for s, idx in enumerate(tracked(layout)):
         n = len(idx)
         part = x[off : off + N * n].reshape(N, n)
         off += N * n
         if n == 8:
-            full = part
-        else:
-            full = jnp.zeros((N, 8), dtype=x.dtype).at[:, list(idx)].set(part)
-            if s == 2:  # EtOH, AcH of S3 = the S2 exit, passed algebraically
-                full = full.at[:, 0:2].set(jnp.broadcast_to(out[1][-1, 0:2], (N, 2)))
-        out.append(full)
+            out.append(part)
+            continue
+        stored = _runs(idx)
+        runs = sorted([(a, b, True) for a, b in stored]
+                      + [(a, b, False) for a, b in _runs([i for i in range(8) if i not in idx])])
+        blocks = []
+        for a, b, kept in runs:
+            j = idx.index(a) if kept else 0
+            blocks.append(part[:, j : j + b - a] if kept else _untracked(out, s, a, b, N, x.dtype))
+        out.append(jnp.concatenate(blocks, axis=1))
     return jnp.stack(out)
+
+
+def _untracked(done, s, a, b, N, dtype):
+    """Columns ``a:b`` of stage ``s`` that the layout does not store: zero, or in S3 EtOH and AcH (columns 0, 1)
+    at their S2-exit values (the passthrough)."""
+    if s == 2 and (a, b) == (0, 2):
+        return jnp.broadcast_to(done[1][-1, 0:2], (N, 2))
+    return jnp.zeros((N, b - a), dtype=dtype)
 
 
 def block_structure(layout: str, N: int):
