@@ -24,6 +24,18 @@ T_CLIP = (400.0, 900.0)
 """Validity range of rates and properties [K] (spec §4); the clip is inactive in every reference run."""
 
 
+def _production(r):
+    """``R_i = Σ_j ν_ij r_j`` (..., 7), summed over the nonzero ν only (no matrix product: see :mod:`.thermo`)."""
+    rows = []
+    for nu in NU:
+        terms = [r[..., j] if n == 1 else -r[..., j] if n == -1 else n * r[..., j] for j, n in enumerate(nu) if n]
+        total = terms[0]
+        for t in terms[1:]:
+            total = total + t
+        rows.append(total)
+    return jnp.stack(rows, axis=-1)
+
+
 def node_balances(F, T, F_up, T_up, dz, T_F, k_ref, E, p):
     """Balances of a batch of nodes.
 
@@ -64,7 +76,7 @@ def node_balances(F, T, F_up, T_up, dz, T_F, k_ref, E, p):
     y = Fp / Ftot[..., None]
     Tc = jnp.clip(T, *T_CLIP)
     r = rates(y * (P / 1e5), Tc, k_ref, E, p["T_ref"], R)
-    Ri = r @ jnp.asarray(NU).T
+    Ri = _production(r)
     dz = jnp.asarray(dz)
     b_F = A * Ri - (F - F_up) / dz[..., None]
     cpv = cp(Tc)

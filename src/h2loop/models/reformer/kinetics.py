@@ -45,10 +45,10 @@ def rates(p_bar, T, k_ref, E, T_ref, R):
         Arrhenius centring temperature [K]; gas constant [J/mol/K].
     """
     k = arrhenius(T, k_ref, E, T_ref, R)
-    K = equilibrium_constant(T, R)
+    K = equilibrium_constant(T, R, (0, 3))  # R2 and R3 are irreversible
     pE, pA, pW, pH2, pCO, pCO2 = (p_bar[..., i] for i in range(6))
     r1 = k[..., 0] * (pE - pA * pH2 / K[..., 0])
     r2 = k[..., 1] * pA * pW
     r3 = k[..., 2] * pA
-    r4 = k[..., 3] * (pCO * pW - pCO2 * pH2 / K[..., 3])
+    r4 = k[..., 3] * (pCO * pW - pCO2 * pH2 / K[..., 1])
     return jnp.stack([r1, r2, r3, r4], axis=-1)

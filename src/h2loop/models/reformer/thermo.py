@@ -8,6 +8,13 @@ Species order everywhere (the global order of the reformer spec §7): EtOH, AcH,
 - ``ΔH_j = Σ_i ν_ij h_i``, ``ΔG_j = Σ_i ν_ij (h_i − T s_i)``, ``K_j = exp(−ΔG_j / (R T))`` with partial
   pressures in bar (spec §5). All integrals are closed-form polynomials, so every function is a pure
   ``jax.numpy`` expression (jit/vmap/grad-able).
+
+The reformer's right-hand side evaluates Cp, ΔH_j and K_j at every node on every call, so these three are
+written for it: Cp in Horner form, and ΔH_j, ΔG_j from each reaction's own polynomial, whose coefficients
+Δa_j = Σ_i ν_ij a_i are summed once (:data:`REACTION_CP`): ``ΔH_j(T) = ΔH_j(T0) + ∫_T0^T Δcp_j dT`` and
+``ΔS_j(T) = ΔS_j(T0) + ∫_T0^T Δcp_j/T dT``. It is the same algebra as summing the species' h and s (they
+agree to rounding, 1e-13 relative in K over 400-900 K), without the small matrix products, which XLA's CPU
+backend runs as separate library calls (the chain's reformer RHS: 11 → 8 µs).
 """
 
 from __future__ import annotations
@@ -80,14 +87,11 @@ ATOMS = np.array(
 """Atoms (C, H, O) per molecule of each species; ``ATOMS @ NU == 0`` (every reaction balanced)."""
 
 
-def _powers(T):
-    T = jnp.asarray(T)
-    return jnp.stack([jnp.ones_like(T), T, T**2, T**3, T**4], axis=-1)
-
-
 def cp(T):
-    """Heat capacities ``Cp_i(T)`` [J/mol/K], shape ``T.shape + (7,)``."""
-    return _powers(T) @ jnp.asarray(CP_COEFFS).T
+    """Heat capacities ``Cp_i(T)`` [J/mol/K], shape ``T.shape + (7,)`` (Horner form)."""
+    T = jnp.asarray(T)[..., None]
+    a, b, c, d, e = (jnp.asarray(CP_COEFFS[:, i]) for i in range(5))
+    return a + T * (b + T * (c + T * (d + T * e)))
 
 
 def _int_cp(T):
@@ -114,13 +118,34 @@ def entropy(T):
     return jnp.asarray((HF298 - GF298) / T0) + _int_cp_over_t(T) - _int_cp_over_t(T0)
 
 
+REACTION_CP = NU.T @ CP_COEFFS
+"""Δa_j = Σ_i ν_ij (a, b, c, d, e)_i: the heat-capacity polynomial of each reaction R1..R4, shape (4, 5)."""
+_K = np.arange(1, 6)
+_H0 = NU.T @ HF298 - np.sum(REACTION_CP * T0**_K / _K, axis=1)
+_S0 = NU.T @ ((HF298 - GF298) / T0) - (REACTION_CP[:, 0] * np.log(T0)
+                                        + np.sum(REACTION_CP[:, 1:] * T0 ** _K[:-1] / _K[:-1], axis=1))
+
+
+def _reaction_h(T, j):
+    """``ΔH_j(T)`` [J/mol] of reaction ``j`` (Horner form of ``_H0 + Σ_k Δa_jk T^(k+1) / (k+1)``)."""
+    a, b, c, d, e = REACTION_CP[j]
+    return _H0[j] + T * (a + T * (b / 2 + T * (c / 3 + T * (d / 4 + T * (e / 5)))))
+
+
+def _reaction_s(T, log_t, j):
+    """``ΔS_j(T)`` [J/mol/K] of reaction ``j`` (``_S0 + Δa ln T + Σ_k≥1 Δa_jk T^k / k``)."""
+    a, b, c, d, e = REACTION_CP[j]
+    return _S0[j] + a * log_t + T * (b + T * (c / 2 + T * (d / 3 + T * (e / 4))))
+
+
 def reaction_enthalpy(T):
     """``ΔH_j(T) = Σ_i ν_ij h_i(T)`` of R1..R4 [J/mol], shape ``T.shape + (4,)``."""
-    return enthalpy(T) @ jnp.asarray(NU)
+    T = jnp.asarray(T)
+    return jnp.stack([_reaction_h(T, j) for j in range(4)], axis=-1)
 
 
-def equilibrium_constant(T, R=8.314462618):
-    """``K_j(T) = exp(−ΔG_j / (R T))`` of R1..R4 (partial pressures in bar), shape ``T.shape + (4,)``.
+def equilibrium_constant(T, R=8.314462618, reactions=(0, 1, 2, 3)):
+    """``K_j(T) = exp(−ΔG_j / (R T))`` (partial pressures in bar), shape ``T.shape + (len(reactions),)``.
 
     Parameters
     ----------
@@ -128,8 +153,10 @@ def equilibrium_constant(T, R=8.314462618):
         Temperature [K].
     R : float
         Gas constant [J/mol/K].
+    reactions : tuple of int
+        Which of R1..R4 (0-based), default all four.
     """
     T = jnp.asarray(T)
-    g = enthalpy(T) - T[..., None] * entropy(T)
-    dG = g @ jnp.asarray(NU)
-    return jnp.exp(-dG / (R * T[..., None]))
+    log_t = jnp.log(T)
+    dg = [_reaction_h(T, j) - T * _reaction_s(T, log_t, j) for j in reactions]
+    return jnp.exp(-jnp.stack(dg, axis=-1) / (R * T[..., None]))
