@@ -200,11 +200,8 @@ class ChainTicks(AbstractPlant):
                                                                   ("T_in", "T_F1", "T_F2", "T_F3")])
         a, b = self._slice("reformer")
 
-        idx = jnp.asarray([max(i, 0) for i in self._outlet])
-        live = jnp.asarray([float(i >= 0) for i in self._outlet])
-
-        def out(xr):  # σ × the outlet node, gathered (bundle.outlet without unpacking every stage)
-            return pr["scale"] * live * xr[idx]
+        def out(xr):  # σ × the outlet node, by static indices (bundle.outlet without unpacking every stage)
+            return pr["scale"] * jnp.stack([xr[i] if i >= 0 else 0.0 * xr[0] for i in self._outlet])
 
         # what depends only on the parameters and the held feeds is evaluated once per tick (sim.hoist)
         pre, post = split(lambda inv, var: bundle.f(var[0], var[1], inv[1], inv[0]), (pr, ur), (t0, x[a:b]))
