@@ -147,6 +147,11 @@ def test_buffer_designs_start_at_their_own_steady_state():
         assert tr.columns["buffer pressure [bar]"][i][0] == pytest.approx(p, rel=1e-12)
         n_tot, n_sat = p * 1e5 * v / (R * T), 0.157465 * 1e5 * v / (R * T)
         assert tr.columns["buffer H2 [mol]"][i][0] == pytest.approx(0.38 * (n_tot - n_sat), rel=2e-6)
+    # the batch (its reformers advanced design after design, sim.serial) equals the single runs
+    for i, (pp, (cp,)) in enumerate(trees):
+        one = simulate(system.plant, system.controllers, sc, plant_params=pp, controller_params=(cp,)).columns
+        for k in ("buffer pressure [bar]", "ethanol used [mol]", "H2 produced [mol]", "speed [m/s]"):
+            np.testing.assert_allclose(tr.columns[k][i], one[k], rtol=1e-12, atol=1e-15, err_msg=k)
 
 
 @pytest.mark.slow

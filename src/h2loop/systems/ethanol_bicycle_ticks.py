@@ -36,6 +36,7 @@ from ..models.prox import prox_outlet
 from ..models.streams import H2, H2O, INERT
 from ..sim.hoist import split
 from ..sim.rk4 import rk4_advance
+from ..sim.serial import serial_under_vmap
 
 __all__ = ["ChainTicks", "BIKE_PARTS"]
 
@@ -160,21 +161,21 @@ class ChainTicks(AbstractPlant):
             uu = dict(zip(names, u, strict=True))
 
             def sub(j, x):
-                return self._sub_tick(t0 + j * self.steps[0], x, uu, p, signals, bike_advance)
+                return self._sub_tick(t0 + j * self.steps[0], x, uu, p, signals, bike_advance, batched)
 
             x1 = jax.lax.fori_loop(0, n_sub, sub, x) if n_sub > 1 else sub(0, x)
             return x1, jnp.zeros((), jnp.int32)
 
         return advance
 
-    def _sub_tick(self, t0, x, uu, p, signals, bike_advance):
+    def _sub_tick(self, t0, x, uu, p, signals, bike_advance, batched=False):
         dt = self.steps[0]
         pc, comps = p["chain"], self.chain.components
         a_b, _ = self._slice("buffer")
         buf = comps["buffer"]
         q = buf.terms(x[a_b:a_b + 8], jnp.zeros(10), pc["buffer"])
         p_b = q["p"]
-        x = self._reformer(t0, x, uu, pc)
+        x = self._reformer(t0, x, uu, pc, batched)
         f_r = x[-1]
         x = x[0]
         cond = comps["condenser"]
@@ -190,7 +191,7 @@ class ChainTicks(AbstractPlant):
             x = x.at[a:b].add(dt * rate)
         return x
 
-    def _reformer(self, t0, x, uu, pc):
+    def _reformer(self, t0, x, uu, pc, batched=False):
         """RK4 of the bundle over the sub-tick; returns ``(x, F̄_R)``."""
         dt, m = self.steps[0], self.steps[1]
         h = dt / m
@@ -200,17 +201,20 @@ class ChainTicks(AbstractPlant):
                                                                   ("T_in", "T_F1", "T_F2", "T_F3")])
         a, b = self._slice("reformer")
 
-        def out(xr):  # σ × the outlet node, by static indices (bundle.outlet without unpacking every stage)
+        def out(xr, pr):  # σ × the outlet node, by static indices (bundle.outlet without unpacking every stage)
             return pr["scale"] * jnp.stack([xr[i] if i >= 0 else 0.0 * xr[0] for i in self._outlet])
 
-        # what depends only on the parameters and the held feeds is evaluated once per tick (sim.hoist)
-        pre, post = split(lambda inv, var: bundle.f(var[0], var[1], inv[1], inv[0]), (pr, ur), (t0, x[a:b]))
-        c = pre((pr, ur))
+        def advance(t0, xr0, ur, pr):
+            # what depends only on the parameters and the held feeds is evaluated once per tick (sim.hoist)
+            pre, post = split(lambda inv, var: bundle.f(var[0], var[1], inv[1], inv[0]), (pr, ur), (t0, xr0))
+            c = pre((pr, ur))
 
-        def f(t, xr):
-            return post(c, (t, xr))
+            def f(t, xr):
+                return post(c, (t, xr))
 
-        def body(i, cr):
+            return jax.lax.fori_loop(0, m, lambda i, cr: body(f, t0, pr, i, cr), (xr0, jnp.zeros(8)))
+
+        def body(f, t0, pr, i, cr):
             xr, acc = cr
             t = t0 + i * h
             k1 = f(t, xr)
@@ -220,10 +224,11 @@ class ChainTicks(AbstractPlant):
             k3 = f(t + 0.5 * h, x3)
             x4 = xr + h * k3
             k4 = f(t + h, x4)
-            acc = acc + (h / 6.0) * (out(xr) + 2.0 * out(x2) + 2.0 * out(x3) + out(x4))
+            acc = acc + (h / 6.0) * (out(xr, pr) + 2.0 * out(x2, pr) + 2.0 * out(x3, pr) + out(x4, pr))
             return bundle.constrain(xr + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), pr), acc
 
-        xr, acc = jax.lax.fori_loop(0, m, body, (x[a:b], jnp.zeros(8)))
+        # a batch of designs advances its reformers one after another (sim.serial: faster than vectorised)
+        xr, acc = (serial_under_vmap(advance) if batched else advance)(t0, x[a:b], ur, pr)
         return x.at[a:b].set(xr), acc / dt
 
     def _bike(self, t0, x, uu, p, q, signals, bike_advance):
