@@ -63,9 +63,12 @@ def sweep(designs: int, horizon: float, full: bool):
     from h2loop.sweep.driver import run_sweep
     from h2loop.sweep.spec import load_sweep
 
-    over = {} if full else {"set": {"simulation.duration": horizon}, "chunk_size": max(designs // 2, 1),
-                            "vary": {"plant.buffer.volume": {"start": 0.004, "stop": 0.02, "num": max(designs // 4, 1)},
-                                     "controller.buffer.pressure_setpoint": {"values": [1.8, 2.0, 2.2, 2.4]}}}
+    over = {} if full else {"set.simulation.duration": horizon, "chunk_size": max(designs // 2, 1),
+                            "vary.plant.buffer.volume.start": 0.004, "vary.plant.buffer.volume.stop": 0.02,
+                            "vary.plant.buffer.volume.num": max(designs // 4, 1),
+                            "vary.controller.buffer.pressure_setpoint.start": 1.8,
+                            "vary.controller.buffer.pressure_setpoint.stop": 2.4,
+                            "vary.controller.buffer.pressure_setpoint.num": 4}
     spec = load_sweep(SWEEP, over)
     with tempfile.TemporaryDirectory() as d:
         report = run_sweep(spec, Path(d) / "sweep", progress=False)
