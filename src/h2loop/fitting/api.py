@@ -9,14 +9,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..io.run import prepare
+from .cases import Case
 from ..io.table_signal import read_table
-from .problem import make_problem
+from .problem import make_cases_problem, make_problem
 from .result import FitResult
 from .solve import solve
 from .spec import FitSpec, load_fit
 from .stats import identifiability
 
-__all__ = ["fit", "fit_system"]
+__all__ = ["fit", "fit_system", "fit_cases"]
 
 
 def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
@@ -41,11 +42,10 @@ def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
         from .output import check_fit_out
 
         check_fit_out(out)
-    system, scenario = prepare(spec.base)
     data = read_table(spec.data_path, ["time [s]", *spec.match]) if spec.data_path is not None else None
     o = spec.options
-    result = fit_system(system, scenario, data, spec.free, spec.match, targets=spec.targets, starts=o.starts,
-                        seed=o.seed, max_steps=o.max_steps, rtol=o.rtol, atol=o.atol)
+    result = fit_cases(build_cases(spec), spec.free, spec.targets, data=data, match=spec.match, main=spec.main,
+                       starts=o.starts, seed=o.seed, max_steps=o.max_steps, rtol=o.rtol, atol=o.atol)
     if out is not None:
         from .output import write_fit
 
@@ -53,9 +53,42 @@ def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
     return result
 
 
+def build_cases(spec: FitSpec) -> dict:
+    """``label -> Case`` of a fit file's scenarios. Scenarios of one file that differ only in numbers of the
+    system's binding (a cell count, a pressure, a controller switch) share one build, those numbers fixed per
+    case, and so run as one batch; any other scenario is built as it is."""
+    from collections import Counter
+
+    def split(c):
+        numeric = {k: v for k, v in c.overrides.items() if k in c.spec.params.parameters}
+        rest = {k: v for k, v in c.overrides.items() if k not in numeric}
+        return numeric, (str(c.path), repr(sorted(rest.items()))), rest
+
+    count = Counter(split(c)[1] for c in spec.cases.values())
+    built: dict = {}
+    cases = {}
+    for label, c in spec.cases.items():
+        numeric, key, rest = split(c)
+        if count[key] > 1 and key not in built:
+            built[key] = prepare(_scenario_spec(c.path, rest))
+        system, scenario = built.get(key, (None, None))
+        if system is None or system.binding is None or not all(k in system.binding for k in numeric):
+            cases[label] = Case(*prepare(c.spec))  # alone, or a structural key: built as it is
+        else:
+            cases[label] = Case(system, scenario, {k: c.spec.params[k] for k in numeric})  # validated values
+    return cases
+
+
+def _scenario_spec(path, overrides):
+    from ..core.tomlfile import read_toml
+    from ..io.scenario_file import apply_overrides, scenario_from_dict
+
+    raw, text = read_toml(path, "scenario file")
+    return scenario_from_dict(apply_overrides(raw, overrides), source=text, name=path.name, base=path.parent)
+
+
 def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, targets: dict | None = None,
-               starts: int = 1, seed: int = 0, max_steps: int = 200, rtol: float = 1e-8,
-               atol: float = 1e-10) -> FitResult:
+               **options) -> FitResult:
     """Fit ``free`` parameters of a built ``system`` so that its ``match`` columns follow ``data``.
 
     Parameters
@@ -72,12 +105,42 @@ def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, 
     match : dict
         ``column label -> weight``.
     targets : dict, optional
-        Scalar targets on summary numbers of the run: ``name -> (column, statistic, value, weight)`` with
-        statistic ``"final"``, ``"mean"``, ``"max"`` or ``"min"`` of the logged column.
+        Scalar targets on summary numbers of the run: ``name ->`` :class:`~h2loop.fitting.targets.Target`
+        (a statistic over the run or a window, or its gain against another), or ``(column, statistic, value,
+        weight)`` with statistic ``"final"``, ``"mean"``, ``"max"`` or ``"min"`` of the logged column.
+    **options
+        ``starts``, ``seed`` (multistart count and seed of the Latin hypercube), ``max_steps``, ``rtol``,
+        ``atol`` (the optimiser's step limit and tolerances): see :func:`fit_cases`.
+    """
+    problem = make_problem(system, scenario, free, match, data, targets)
+    return _solve(problem, **options)
+
+
+def fit_cases(cases: dict, free: dict, targets: dict, *, data: dict | None = None, match: dict | None = None,
+              main: str | None = None, starts: int = 1, seed: int = 0, max_steps: int = 200, rtol: float = 1e-8,
+              atol: float = 1e-10) -> FitResult:
+    """Fit ``free`` parameters shared by several scenarios to scalar targets on each (and data on one).
+
+    Parameters
+    ----------
+    cases : dict
+        ``label -> Case(system, scenario, fixed)`` (:class:`h2loop.fitting.cases.Case`): ``fixed`` are binding
+        numbers of that case alone; cases sharing one system and scenario object run as one vmapped batch.
+    free : dict
+        ``key -> (start, lo, hi)``, a number of every case's binding.
+    targets : dict
+        ``name -> Target``, each statistic naming its case (``Stat(column, statistic, window, scenario)``).
+    data, match, main
+        Measured columns matched against case ``main`` (optional).
     starts, seed, max_steps, rtol, atol
         Multistart count and seed of the Latin hypercube; the optimiser's step limit and tolerances.
     """
-    problem = make_problem(system, scenario, free, match, data, targets)
+    problem = make_cases_problem(cases, free, match, data, targets, main)
+    return _solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
+
+
+def _solve(problem, starts: int = 1, seed: int = 0, max_steps: int = 200, rtol: float = 1e-8,
+           atol: float = 1e-10) -> FitResult:
     sol = solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
     _check_finite(problem, sol)
     st = identifiability(problem.keys, sol.theta, sol.residuals, sol.jacobian)
@@ -86,8 +149,8 @@ def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, 
         import jax
 
         reached = np.asarray(jax.jit(problem.statistics)(jax.numpy.asarray(sol.theta)))
-        targets = {name: {"column": col, "statistic": stat, "target": value, "fitted": float(got)}
-                   for (name, (col, stat, value, _)), got in zip(problem.targets.items(), reached, strict=True)}
+        targets = {name: t.as_dict() | {"fitted": float(got)}
+                   for (name, t), got in zip(problem.targets.items(), reached, strict=True)}
     return FitResult(problem.keys, sol.theta, problem.start, st["ci95"], st["correlation"], sol.cost,
                      sol.iterations, sol.status, st["warnings"], st, problem, sol, targets)
 

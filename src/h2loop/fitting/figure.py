@@ -52,7 +52,7 @@ def _targets(ax, rax, targets, start, fitted):
     """Scalar targets: each as a fraction of its value, start and fit; the relative misfit below."""
     names = list(targets)
     x = np.arange(len(names))
-    value = np.array([t[2] for t in targets.values()])
+    value = np.array([t.value for t in targets.values()])
     ref = np.where(value != 0, np.abs(value), 1.0)
     ax.axhline(1.0, color="0.3", lw=1, label="target")
     ax.plot(x, 1 + (start - value) / ref, "x", color="tab:gray", label="start")

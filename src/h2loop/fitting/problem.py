@@ -1,12 +1,13 @@
-"""The least-squares problem of a fit: free parameters → closed-loop simulation → weighted residuals.
+"""The least-squares problem of a fit: free parameters → closed-loop simulations → weighted residuals.
 
-The free parameters enter through the system's :class:`~h2loop.core.declare.Binding` (``system.values_for``),
-so any declared number of any component can be fitted; the simulation is the engine's own loop
-(:func:`h2loop.sim.engine.run`), traced, so JAX differentiates it exactly (forward mode: see
-:mod:`.solve`). The residual of column ``c`` at data time ``t_k`` is ``w_c (y_c(t_k) - d_{c,k})`` with ``y_c``
-the simulated column linearly interpolated between logged samples; a scalar target ``(column, statistic,
-value, weight)`` adds the residual ``weight (s(y_c) - value)`` with ``s`` the final value, mean, maximum or
-minimum of the logged column (a summary number of the run, such as a distance covered or a peak current).
+The free parameters enter through each system's :class:`~h2loop.core.declare.Binding` (``system.values_for``),
+so any declared number of any component can be fitted; the simulations are the engine's own loop
+(:func:`h2loop.sim.engine.run`), traced, so JAX differentiates them exactly (forward mode: see
+:mod:`.solve`). A fit holds one or several scenarios (:mod:`.cases`). The residual of a matched column ``c`` of
+the data's scenario at data time ``t_k`` is ``w_c (y_c(t_k) - d_{c,k})`` with ``y_c`` the simulated column
+linearly interpolated between logged samples; a scalar target (:mod:`.targets`) on any scenario adds the
+residual ``weight (s - value)`` with ``s`` a statistic of a logged column (final value, window mean, maximum,
+minimum) or its gain in % against another such statistic.
 """
 
 from __future__ import annotations
@@ -17,81 +18,90 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..core.errors import H2loopError, ParameterError, UnknownNameError
-from ..sim.engine import run
-from ..sim.plan import make_plan
+from ..core.errors import H2loopError, ParameterError
+from .cases import Case, make_groups
+from .targets import STATISTICS, as_target, reduce, window_index
 from .transform import Transform
 
-__all__ = ["Problem", "make_problem", "NONFINITE_RESIDUAL", "STATISTICS"]
-
-_STATISTICS = {"final": lambda y: y[-1], "mean": jnp.mean, "max": jnp.max, "min": jnp.min}
-STATISTICS = tuple(_STATISTICS)
-"""The statistics a scalar target may take of a logged column."""
+__all__ = ["Problem", "make_problem", "make_cases_problem", "NONFINITE_RESIDUAL", "STATISTICS", "MAIN"]
 
 NONFINITE_RESIDUAL = 1e8
 """Residual given where the simulation is not finite (a failed design): the optimiser rejects such a step."""
+
+MAIN = "scenario"
+"""Label of a single-scenario fit's scenario (the one its data are matched against)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Problem:
     """A fit's residual function and everything needed to read its answer."""
 
-    system: object
-    scenario: object
-    plan: object
+    groups: tuple
     keys: tuple[str, ...]
     start: np.ndarray
     transform: Transform
+    main: str | None  # label of the scenario the data are matched against (None: no data)
     times: np.ndarray
     measured: dict  # column -> array at ``times``
     weights: dict  # column -> weight
-    targets: dict  # name -> (column, statistic, value, weight)
+    targets: dict  # name -> Target
     _index: np.ndarray
     _frac: np.ndarray
-    _cols: tuple[int, ...]
-    _tcols: tuple[int, ...]
+    _tindex: tuple  # per target: (window index of its statistic, of its reference) (None: no window)
 
     @property
     def n_residuals(self) -> int:
         """Number of residuals (data points times matched columns, plus the scalar targets)."""
         return len(self.times) * len(self.measured) + len(self.targets)
 
-    def _rows(self, theta):
-        values = {k: theta[i] for i, k in enumerate(self.keys)}
-        pp, cps = self.system.values_for(values)
-        rows, _, _ = run(self.system.plant, self.system.controllers, dict(self.scenario.signals), pp, cps,
-                         self.plan)
-        return rows
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """The fit's scenarios."""
+        return tuple(lab for g in self.groups for lab in g.labels)
 
-    def _at_times(self, rows):
-        y = rows[:, list(self._cols)]
+    def _columns(self, theta) -> dict:
+        values = {k: theta[i] for i, k in enumerate(self.keys)}
+        out = {}
+        for g in self.groups:
+            out.update(g.columns(values))
+        return out
+
+    def _at_times(self, cols):
+        if not self.measured:
+            return jnp.zeros((0, 0))
+        y = jnp.stack([cols[self.main][c] for c in self.measured], axis=1)
         return (y[self._index] * (1.0 - self._frac[:, None]) + y[self._index + 1] * self._frac[:, None]).T
 
     def simulated(self, theta):
         """The matched columns simulated with ``theta`` at the data times, shape (n_columns, n_times)."""
-        return self._at_times(self._rows(theta))
+        return self._at_times(self._columns(theta))
 
     def statistics(self, theta):
         """The scalar targets' statistics simulated with ``theta``, shape (n_targets,)."""
-        return self._statistics(self._rows(theta))
+        return self._statistics(self._columns(theta))
 
-    def _statistics(self, rows):
-        out = [_STATISTICS[stat](rows[:, i]) for i, (_, stat, _, _) in zip(self._tcols, self.targets.values(),
-                                                                          strict=True)]
+    def _statistics(self, cols):
+        out = []
+        for t, (idx, ref_idx) in zip(self.targets.values(), self._tindex, strict=True):
+            s = reduce(cols[t.stat.scenario][t.stat.column], t.stat.statistic, idx)
+            if t.relative_to is not None:
+                r = t.relative_to
+                s = 100.0 * (s / reduce(cols[r.scenario][r.column], r.statistic, ref_idx) - 1.0)
+            out.append(s)
         return jnp.stack(out) if out else jnp.zeros((0,))
 
     def residuals(self, theta):
         """Weighted residuals, flat (column by column, then the targets); non-finite ones a large number."""
-        rows = self._rows(theta)
+        cols = self._columns(theta)
         parts = []
         if self.measured:
             data = jnp.asarray(np.stack([self.measured[c] for c in self.measured]))
             w = jnp.asarray([self.weights[c] for c in self.measured])[:, None]
-            parts.append((w * (self._at_times(rows) - data)).reshape(-1))
+            parts.append((w * (self._at_times(cols) - data)).reshape(-1))
         if self.targets:
-            value = jnp.asarray([t[2] for t in self.targets.values()])
-            w = jnp.asarray([t[3] for t in self.targets.values()])
-            parts.append(w * (self._statistics(rows) - value))
+            value = jnp.asarray([t.value for t in self.targets.values()])
+            w = jnp.asarray([t.weight for t in self.targets.values()])
+            parts.append(w * (self._statistics(cols) - value))
         r = jnp.concatenate(parts)
         return jnp.where(jnp.isfinite(r), r, NONFINITE_RESIDUAL)
 
@@ -125,7 +135,7 @@ def dense_jvp(fn):
 
 def make_problem(system, scenario, free: dict, match: dict, data: dict | None, targets: dict | None = None
                  ) -> Problem:
-    """Check the free keys against the system's binding and the data against the run; build the problem.
+    """The problem of one scenario: check the free keys against the system's binding, the data against the run.
 
     Parameters
     ----------
@@ -140,23 +150,37 @@ def make_problem(system, scenario, free: dict, match: dict, data: dict | None, t
     data : dict or None
         ``"time [s]"`` and every matched column as arrays of one length (None when nothing is matched).
     targets : dict, optional
-        ``name -> (column, statistic, value, weight)``, statistic one of :data:`STATISTICS`.
+        ``name -> Target`` (:mod:`.targets`) or ``(column, statistic, value, weight)``.
     """
-    if system.binding is None:
-        raise H2loopError(f"system of {type(system.plant).__name__} declares no parameter binding: nothing of "
-                          "it can be fitted")
-    for key in free:
-        if key not in system.binding:
-            raise UnknownNameError("fitted number of the built system (free.KEY)", key, system.binding.keys())
-    plan = dataclasses.replace(make_plan(system.plant, system.controllers, scenario), batched=True)
-    targets = dict(targets or {})
-    cols = [_column(plan, col, "match.COLUMN") for col in match]
-    tcols = []
-    for name, (col, stat, _, _) in targets.items():
-        if stat not in _STATISTICS:
-            raise ParameterError(f"target.{name}.statistic", stat, "one of " + ", ".join(STATISTICS))
-        tcols.append(_column(plan, col, f"target.{name}.column"))
-    t, index, frac = _data_times(plan, scenario, data if match else None)
+    return make_cases_problem({MAIN: Case(system, scenario)}, free, match, data, targets, main=MAIN)
+
+
+def make_cases_problem(cases: dict, free: dict, match: dict | None = None, data: dict | None = None,
+                       targets: dict | None = None, main: str | None = None) -> Problem:
+    """The problem of several scenarios (``label -> Case``); ``data`` are matched against case ``main``.
+
+    A target's statistic names its scenario (``Stat.scenario``); with a single case it may leave it None.
+    """
+    match = dict(match or {})
+    if match and main not in cases:
+        raise H2loopError(f"the data's scenario {main!r} is not among the fit's scenarios {list(cases)}")
+    targets = {name: _placed(name, as_target(name, t), cases) for name, t in (targets or {}).items()}
+    needed: dict = {}
+    for col in match:
+        needed.setdefault(main, []).append((col, "match.COLUMN"))
+    for name, t in targets.items():
+        for s, where in ((t.stat, "column"), (t.relative_to, "relative_to.column")):
+            if s is not None:
+                needed.setdefault(s.scenario, []).append((s.column, f"target.{name}.{where}"))
+    groups = make_groups(cases, free, needed)
+    times = {lab: g.times for g in groups for lab in g.labels}
+    tindex = tuple(tuple(None if s is None or s.window is None else
+                         window_index(times[s.scenario], s.window, f"target.{name}" + where)
+                         for s, where in ((t.stat, ""), (t.relative_to, ".relative_to")))
+                   for name, t in targets.items())
+    main_case = cases.get(main)
+    t, index, frac = _data_times(times.get(main), main_case.scenario if main_case else None,
+                                 data if match else None)
     n = len(t) * len(match) + len(targets)
     if n <= len(free):
         raise H2loopError(f"{n} residuals for {len(free)} free parameters: a fit needs more data points and "
@@ -164,17 +188,28 @@ def make_problem(system, scenario, free: dict, match: dict, data: dict | None, t
     start = np.array([v[0] for v in free.values()])
     tr = Transform([v[1] for v in free.values()], [v[2] for v in free.values()], start)
     measured = {c: np.asarray(data[c], dtype=float) for c in match}
-    return Problem(system, scenario, plan, tuple(free), start, tr, t, measured, dict(match), targets, index, frac,
-                   tuple(cols), tuple(tcols))
+    return Problem(groups, tuple(free), start, tr, main if match else None, t, measured, match, targets, index,
+                   frac, tindex)
 
 
-def _column(plan, col, where):
-    if col not in plan.columns:
-        raise UnknownNameError(f"trajectory column ({where})", col, plan.columns[1:])
-    return plan.columns.index(col)
+def _placed(name, t, cases):
+    """``t`` with every statistic's scenario named (the only one when there is one), and known."""
+    def place(s, where):
+        if s is None:
+            return None
+        label = s.scenario
+        if label is None:
+            if len(cases) != 1:
+                raise ParameterError(f"target.{name}{where}.scenario", None, "one of " + ", ".join(cases))
+            label = next(iter(cases))
+        elif label not in cases:
+            raise ParameterError(f"target.{name}{where}.scenario", label, "one of " + ", ".join(cases))
+        return dataclasses.replace(s, scenario=label)
+
+    return dataclasses.replace(t, stat=place(t.stat, ""), relative_to=place(t.relative_to, ".relative_to"))
 
 
-def _data_times(plan, scenario, data):
+def _data_times(logged, scenario, data):
     """The data times and, for each, the logged sample before it and the interpolation fraction."""
     if data is None:
         return np.zeros(0), np.zeros(0, dtype=int), np.zeros(0)
@@ -187,10 +222,9 @@ def _data_times(plan, scenario, data):
     if t[0] < 0 or t[-1] > scenario.duration:
         raise ParameterError("data 'time [s]'", float(t[0] if t[0] < 0 else t[-1]),
                              f"times within the simulated [0, {scenario.duration:g}] s (simulation.duration)")
-    dt = plan.tick * plan.log_every
-    n_rows = plan.n_ticks // plan.log_every + 1
+    dt = logged[1] - logged[0]
     pos = t / dt
-    index = np.clip(np.floor(pos).astype(int), 0, n_rows - 2)
+    index = np.clip(np.floor(pos).astype(int), 0, len(logged) - 2)
     return t, index, pos - index
 
 

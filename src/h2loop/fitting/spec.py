@@ -16,8 +16,15 @@ Format::
     [target."final distance"]       # scalar targets on summary numbers of the run (optional)
     column = "distance [m]"
     statistic = "final"             # final | mean | max | min of the logged column
+    window = [110.0, 120.0]         # optional: mean/max/min over the logged samples a <= t < b [s]
     value = 1000.0
     weight = 0.01                   # residual = weight * (statistic - value)
+    relative_to = {column = "distance [m]", scenario = "k30"}   # optional: value is the gain in %,
+                                    # 100 (statistic / reference - 1), of the statistic over this one
+    scenario = "k40"                # with [scenarios]: which scenario's run
+    [scenarios.k30]                 # optional: several scenarios in one fit, each with its own overrides;
+    scenario = "flat.toml"          # [set] above applies to all of them, theirs on top; cases that differ
+    set = {"plant.stack.cells" = 30.0}  # only in numbers of the system run as one vmapped batch
     [options]
     starts = 1                      # > 1: a Latin hypercube of starts within the bounds, solved vmapped
     seed = 0
@@ -40,14 +47,16 @@ import pydantic
 
 from ..core.errors import ParameterError, ScenarioError, UnknownNameError
 from ..core.tomlfile import read_toml
-from ..io.scenario_file import ScenarioSpec, apply_overrides, scenario_from_dict
+from ..io.scenario_file import ScenarioSpec, apply_overrides, flatten, scenario_from_dict
+from . import targets as tg
+from .problem import MAIN
 
-__all__ = ["FitSpec", "Free", "load_fit", "free_bounds", "MAX_STARTS"]
+__all__ = ["FitSpec", "CaseSpec", "Free", "load_fit", "free_bounds", "MAX_STARTS"]
 
 MAX_STARTS = 4096
 """Most starts of one multistart fit (each is one design of a vmapped solve)."""
 
-_TOP = ("scenario", "data", "description", "set", "free", "match", "target", "options")
+_TOP = ("scenario", "scenarios", "data", "description", "set", "free", "match", "target", "options")
 
 
 class _Strict(pydantic.BaseModel):
@@ -68,13 +77,28 @@ class Match(_Strict):
     weight: float = pydantic.Field(1.0, gt=0, le=1e12)
 
 
-class Target(_Strict):
-    """``[target.NAME]``: a summary number of the run (a statistic of one column) and the value it should take."""
+class Reference(_Strict):
+    """``relative_to = {...}``: the statistic a target's gain is taken against."""
 
     column: str
     statistic: Literal["final", "mean", "max", "min"] = "final"
+    window: tuple[float, float] | None = None
+    scenario: str | None = None
+
+
+class Target(Reference):
+    """``[target.NAME]``: a summary number of a run (a statistic of one column) and the value it should take."""
+
     value: float = pydantic.Field(ge=-1e15, le=1e15)
     weight: float = pydantic.Field(1.0, gt=0, le=1e12)
+    relative_to: Reference | None = None
+
+
+class Case(_Strict):
+    """``[scenarios.LABEL]``: one scenario of a fit over several, with its own overrides."""
+
+    scenario: str
+    set: dict = {}
 
 
 class Options(_Strict):
@@ -88,7 +112,8 @@ class Options(_Strict):
 
 
 class _Head(_Strict):
-    scenario: str
+    scenario: str | None = None
+    scenarios: dict[str, Case] = {}
     data: str | None = None
     description: str = ""
     set: dict = {}
@@ -102,26 +127,37 @@ _TYPE_WORDS = {"dict_type": "must be a table", "model_type": "must be a table", 
                "float_type": "is not a number", "int_type": "is not a whole number",
                "float_parsing": "is not a number", "int_parsing": "is not a whole number",
                "int_from_float": "is not a whole number"}
-_MODELS = {"free": Free, "match": Match, "target": Target, "options": Options}
+_MODELS = {"free": Free, "match": Match, "target": Target, "options": Options, "scenarios": Case}
+
+
+@dataclasses.dataclass(frozen=True)
+class CaseSpec:
+    """One scenario of a fit: its file, the overrides of the fit file applied to it, and the validated result."""
+
+    path: Path
+    overrides: dict  # the fit file's [set], then the case's own set
+    spec: ScenarioSpec
 
 
 @dataclasses.dataclass(frozen=True)
 class FitSpec:
-    """A validated fit file: the base scenario, the data file, the free parameters with bounds, the matches."""
+    """A validated fit file: its scenarios, the data file, the free parameters with bounds, matches, targets."""
 
     path: str
     text: str
-    base: ScenarioSpec
+    base: ScenarioSpec  # the data's scenario, or the first of [scenarios]
     data_path: Path | None
     free: dict  # key -> (start, lo, hi), lo/hi may be +-inf
     match: dict  # column -> weight
-    targets: dict  # name -> (column, statistic, value, weight)
+    targets: dict  # name -> Target (h2loop.fitting.targets)
     options: Options
     description: str
+    cases: dict = dataclasses.field(default_factory=dict)  # label -> CaseSpec
+    main: str | None = MAIN  # label of the scenario the data are matched against
 
 
 def load_fit(path, overrides: dict | None = None) -> FitSpec:
-    """Read and completely validate a fit file, the scenario it names and every free parameter's range."""
+    """Read and completely validate a fit file, the scenarios it names and every free parameter's range."""
     path = Path(path)
     data, text = read_toml(path, "fit file")
     data = apply_overrides(data, overrides or {})
@@ -129,32 +165,59 @@ def load_fit(path, overrides: dict | None = None) -> FitSpec:
         if key not in _TOP:
             raise UnknownNameError("top-level key of a fit file", key, _TOP)
     head = _validate(path, data)
-    scen_path = (path.parent / head.scenario).resolve()
-    if not scen_path.is_file():
-        raise ParameterError("scenario", head.scenario, f"an existing scenario file (looked for {scen_path.name} "
-                             "next to the fit file)")
+    if head.scenario is None and not head.scenarios:
+        raise ScenarioError(f"{path.name}: needs 'scenario = \"FILE\"' or [scenarios.LABEL] tables")
     if head.match and head.data is None:
         raise ScenarioError(f"{path.name}: [match] compares columns with measured data: give 'data = \"FILE\"'")
     if head.data is not None and not head.match:
         raise ScenarioError(f"{path.name}: 'data' needs at least one [match.\"COLUMN\"] table")
+    if head.data is not None and head.scenario is None:
+        raise ScenarioError(f"{path.name}: 'data' is matched against 'scenario = \"FILE\"': give it")
     if not head.match and not head.target:
         raise ScenarioError(f"{path.name}: needs at least one [match.\"COLUMN\"] (with 'data') or "
                             "[target.\"NAME\"] table")
+    if MAIN in head.scenarios and head.scenario is not None:
+        raise ParameterError(f"scenarios.{MAIN}", MAIN, "another label (it names the top-level scenario)")
     data_path = None
     if head.data is not None:
         data_path = (path.parent / head.data).resolve()
         if not data_path.is_file():
             raise ParameterError("data", head.data, f"an existing CSV or Parquet file (looked for "
                                  f"{data_path.name} next to the fit file)")
-    scen_data, scen_text = read_toml(scen_path, "scenario file")
-    base = scenario_from_dict(apply_overrides(scen_data, head.set), source=scen_text, name=scen_path.name,
-                              base=scen_path.parent)
+    given = ({MAIN: Case(scenario=head.scenario)} if head.scenario is not None else {}) | head.scenarios
+    cases = {label: _case(path, label, c, head.set) for label, c in given.items()}
+    base = next(iter(cases.values())).spec
+    names = {c.spec.params.name for c in cases.values()}
+    if len(names) > 1:
+        raise ScenarioError(f"{path.name}: the scenarios of one fit must use one parameter set (they use "
+                            f"{', '.join(sorted(names))})")
     if not head.free:
         raise ScenarioError(f"{path.name}: needs at least one [free.\"KEY\"] table")
     free = {key: free_bounds(base.params, key, f) for key, f in head.free.items()}
     match = {col: m.weight for col, m in head.match.items()}
-    targets = {name: (t.column, t.statistic, t.value, t.weight) for name, t in head.target.items()}
-    return FitSpec(str(path), text, base, data_path, free, match, targets, head.options, head.description)
+    targets = {name: _target(t) for name, t in head.target.items()}
+    return FitSpec(str(path), text, base, data_path, free, match, targets, head.options, head.description, cases,
+                   MAIN if head.scenario is not None else None)
+
+
+def _case(path: Path, label: str, case: Case, common: dict) -> CaseSpec:
+    where = "scenario" if label == MAIN else f"scenarios.{label}.scenario"
+    scen_path = (path.parent / case.scenario).resolve()
+    if not scen_path.is_file():
+        raise ParameterError(where, case.scenario, f"an existing scenario file (looked for {scen_path.name} "
+                             "next to the fit file)")
+    scen_data, scen_text = read_toml(scen_path, "scenario file")
+    sets = dict(flatten(common)) | dict(flatten(case.set))
+    spec = scenario_from_dict(apply_overrides(scen_data, sets), source=scen_text, name=scen_path.name,
+                              base=scen_path.parent)
+    return CaseSpec(scen_path, sets, spec)
+
+
+def _target(t: Target) -> tg.Target:
+    def stat(r):
+        return None if r is None else tg.Stat(r.column, r.statistic, r.window, r.scenario)
+
+    return tg.Target(stat(t), t.value, t.weight, stat(t.relative_to))
 
 
 def _validate(path: Path, data: dict) -> _Head:
