@@ -28,14 +28,16 @@ def write_fit(out, spec, result) -> dict:
     from .figure import fit_figure
 
     out = check_fit_out(out)
+    params = base_parameter_set(spec)
     doc = result.as_dict() | {"fit file": Path(spec.path).name, "description": spec.description,
-                              "parameter set": spec.base.params.name}
+                              "parameter set": params.name}
     try:
         with replace_folder(out) as tmp:
             write_json(doc, tmp / "fit.json")
             title = Path(spec.path).name + (f": {spec.description}" if spec.description else "")
             fit_figure(result, tmp / "fit.png", title=title)
-            (tmp / "parameters.toml").write_text(parameter_set_toml(spec.base.params, result, Path(spec.path).name))
+            (tmp / "parameters.toml").write_text(parameter_set_toml(params, result, Path(spec.path).name,
+                                                                    name=spec.name))
     except OSError as e:
         raise H2loopError(f"cannot write the fit to {str(out)!r}: {e.strerror or e}; nothing was changed "
                           "there") from None
@@ -56,16 +58,28 @@ def _toml(v) -> str:
     raise H2loopError(f"cannot write {v!r} to a parameter-set file")
 
 
-def parameter_set_toml(params, result, source: str) -> str:
+def base_parameter_set(spec):
+    """The set the fitted values are written into: the data scenario's (its overrides included, as the fit
+    ran it), or for a fit over several scenarios the set they all name, without any scenario's overrides."""
+    params = spec.base.params
+    if spec.main is None and params.path:
+        from ..core.parameters import ParameterSet
+
+        return ParameterSet.from_toml(params.path)
+    return params
+
+
+def parameter_set_toml(params, result, source: str, name: str | None = None) -> str:
     """The parameter set ``params`` with the fitted values (tag ``C``, the fit file as source) as TOML text.
 
     Every other entry is copied as it is, so the file is a complete set: a scenario loads it with
-    ``params = "parameters.toml"`` (a path relative to the scenario file).
+    ``params = "parameters.toml"`` (a path relative to the scenario file). ``name``: the set's name (default
+    ``<name of params>_fitted``); a set registered in ``h2loop/params`` must be named as its file.
     """
     fitted = dict(zip(result.keys, result.values, strict=True))
     ci = dict(zip(result.keys, result.ci95, strict=True))
     lines = ["# Parameter set fitted by h2loop fit: the free parameters carry tag C and the fit file as source.",
-             "[set]", f"name = {_toml(params.name + '_fitted')}", f"system = {_toml(params.system)}",
+             "[set]", f"name = {_toml(name or params.name + '_fitted')}", f"system = {_toml(params.system)}",
              f"description = {_toml('fitted to measured data: ' + params.description)}",
              f"source = {_toml(f'{source} (h2loop fit), from {params.source}')}", ""]
     for key, p in params.parameters.items():

@@ -193,11 +193,12 @@ def make_cases_problem(cases: dict, free: dict, match: dict | None = None, data:
 
 
 def _placed(name, t, cases):
-    """``t`` with every statistic's scenario named (the only one when there is one), and known."""
-    def place(s, where):
+    """``t`` with every statistic's scenario named and known: a target's, the only one when there is one; a
+    reference's, the target's own by default."""
+    def place(s, where, default=None):
         if s is None:
             return None
-        label = s.scenario
+        label = s.scenario if s.scenario is not None else default
         if label is None:
             if len(cases) != 1:
                 raise ParameterError(f"target.{name}{where}.scenario", None, "one of " + ", ".join(cases))
@@ -206,7 +207,8 @@ def _placed(name, t, cases):
             raise ParameterError(f"target.{name}{where}.scenario", label, "one of " + ", ".join(cases))
         return dataclasses.replace(s, scenario=label)
 
-    return dataclasses.replace(t, stat=place(t.stat, ""), relative_to=place(t.relative_to, ".relative_to"))
+    stat = place(t.stat, "")
+    return dataclasses.replace(t, stat=stat, relative_to=place(t.relative_to, ".relative_to", stat.scenario))
 
 
 def _data_times(logged, scenario, data):

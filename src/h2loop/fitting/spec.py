@@ -5,6 +5,7 @@ Format::
     scenario = "flat.toml"          # relative to the fit file; any scenario h2loop runs
     data = "ride.csv"               # CSV or Parquet with "time [s]" and the measured columns
     description = "coast-down of my bicycle"
+    name = "my_bicycle"             # optional: name of the fitted parameter set (default: <set>_fitted)
     [set]                           # optional overrides of the scenario, as in sweep files
     "simulation.duration" = 60.0
     [free."plant.bike.drag_area"]   # parameters to fit; bounds default to the parameter set's range
@@ -56,7 +57,7 @@ __all__ = ["FitSpec", "CaseSpec", "Free", "load_fit", "free_bounds", "MAX_STARTS
 MAX_STARTS = 4096
 """Most starts of one multistart fit (each is one design of a vmapped solve)."""
 
-_TOP = ("scenario", "scenarios", "data", "description", "set", "free", "match", "target", "options")
+_TOP = ("scenario", "scenarios", "data", "description", "name", "set", "free", "match", "target", "options")
 
 
 class _Strict(pydantic.BaseModel):
@@ -116,6 +117,7 @@ class _Head(_Strict):
     scenarios: dict[str, Case] = {}
     data: str | None = None
     description: str = ""
+    name: str | None = pydantic.Field(None, pattern=r"^[A-Za-z0-9_\-]+$")
     set: dict = {}
     free: dict[str, Free]
     match: dict[str, Match] = {}
@@ -154,6 +156,7 @@ class FitSpec:
     description: str
     cases: dict = dataclasses.field(default_factory=dict)  # label -> CaseSpec
     main: str | None = MAIN  # label of the scenario the data are matched against
+    name: str | None = None  # of the fitted parameter set (default: <set>_fitted)
 
 
 def load_fit(path, overrides: dict | None = None) -> FitSpec:
@@ -197,7 +200,7 @@ def load_fit(path, overrides: dict | None = None) -> FitSpec:
     match = {col: m.weight for col, m in head.match.items()}
     targets = {name: _target(t) for name, t in head.target.items()}
     return FitSpec(str(path), text, base, data_path, free, match, targets, head.options, head.description, cases,
-                   MAIN if head.scenario is not None else None)
+                   MAIN if head.scenario is not None else None, head.name)
 
 
 def _case(path: Path, label: str, case: Case, common: dict) -> CaseSpec:

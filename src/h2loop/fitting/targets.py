@@ -11,7 +11,7 @@ window means are taken). The window's samples are fixed by the run's time grid, 
 ``mean`` is linear in the column and ``max``/``min`` pick one sample: every statistic is exactly
 differentiable (``max`` has the derivative of its arg-max sample; where two samples tie, one of them).
 
-A target *relative to* a reference statistic ``s_ref`` (of the same or another scenario of the fit) is the
+A target *relative to* a reference statistic ``s_ref`` (of its own scenario, or of another of the fit) is the
 gain ``100 (s / s_ref - 1)`` [%]: a published "+6.9 % distance from k = 30 to k = 40" or a "speed drop of
 10.7 %" (the gain ``-10.7``). The residual of a target is ``weight (statistic - value)``.
 """
