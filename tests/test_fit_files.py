@@ -44,6 +44,23 @@ CASES = [
     ({"extra": '[target.x]\ncolumn = "sped [m/s]"\nvalue = 1.0\n'}, ["sped [m/s]", "speed [m/s]"]),
     ({"extra": "[options]\nstarts = 0\n"}, ["options.starts", "0", ">= 1"]),
     ({"extra": '[set]\n"simulation.duration" = 1.0\n'}, ["time [s]", "2", "[0, 1] s"]),
+    # scalar targets over windows, relative to others, on several scenarios
+    ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nwindow = [1.0, 2.0]\nvalue = 1.0\n'},
+     ["target.x.statistic", "final", "window"]),
+    ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nstatistic = "mean"\nwindow = [2.0, 1.0]\nvalue = 1.0\n'},
+     ["target.x.window", "0 <= a < b"]),
+    ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nstatistic = "mean"\nwindow = [500.0, 600.0]\nvalue = 1.0\n'},
+     ["target.x.window", "[500.0, 600.0]", "inside the logged run"]),
+    ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nscenario = "k30"\nvalue = 1.0\n'},
+     ["target.x.scenario", "k30", "one of scenario"]),
+    ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nvalue = 1.0\nrelative_to = {column = "sped [m/s]"}\n'},
+     ["target.x.relative_to.column", "sped [m/s]"]),
+    ({"extra": '[scenarios.scenario]\nscenario = "flat.toml"\n'}, ["scenarios.scenario", "another label"]),
+    ({"extra": '[scenarios.b]\nscenario = "flat.toml"\nset = {"plant.stack.cells" = -3.0}\n'},
+     ["plant.stack.cells", "-3"]),
+    ({"extra": '[scenarios.b]\nscenario = "gone.toml"\n'}, ["scenarios.b.scenario", "gone.toml"]),
+    ({"head": 'data = "ride.csv"\n[scenarios.b]\nscenario = "flat.toml"\n'}, ["'data'", "scenario = "]),
+    ({"head": "", "match": ""}, ["needs 'scenario", "[scenarios.LABEL]"]),
 ]
 
 
@@ -57,6 +74,16 @@ def test_bad_fit_file_exits_2_and_writes_nothing(folder, capsys, parts, words):
     for w in words:
         assert w in err, (w, err)
     assert not out.exists()
+
+
+def test_scenarios_set_the_free_key_exits_2(folder, capsys):
+    """A number both fixed by one scenario and freed by the fit is refused (which value would hold?)."""
+    path = _write(folder, extra='[scenarios.b]\nscenario = "flat.toml"\nset = {"plant.bike.drag_area" = 0.6}\n'
+                                '[scenarios.c]\nscenario = "flat.toml"\nset = {"plant.bike.drag_area" = 0.7}\n')
+    assert main(["fit", str(path), "--out", str(folder / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "scenario 'b' sets plant.bike.drag_area" in err and "Traceback" not in err
+    assert not (folder / "out").exists()
 
 
 def test_bad_data_column_exits_2(folder, capsys):
