@@ -4,11 +4,12 @@ Workloads (issue: calibration):
 
 - the gradient of a 120 s bicycle run (``scenarios/hung2020_flat.toml``, RK4 at 1 ms, 12,001 logged samples)
   with respect to drag area and rolling coefficient, of the cost ``sum((v - v_ref)^2)``: forward mode (the
-  fit's choice, :func:`h2loop.fitting.problem.dense_jvp`: primal and both tangents in one simulation) and
-  reverse mode (``jax.grad``), each against the forward run alone in the same process, the engine's fastest
-  (packed invariants, as ``h2loop.simulate`` runs it); compile time apart from run time (best of 3, CPU
-  seconds); target
-  gradient <= 5x the forward run;
+  fit's choice, :func:`h2loop.fitting.problem.dense_jvp`: primal and both tangents in one simulation), on the
+  fit's batched plan and on the packed-invariant plan; reverse mode (``jax.grad``) as the engine runs it, and
+  with every tick checkpointed (``jax.checkpoint`` around the tick, patched into the engine's scan for this
+  measurement only: the reverse pass recomputes each tick instead of storing every RK4 stage); each against
+  the forward run alone in the same process, the engine's fastest (packed invariants, as ``h2loop.simulate``
+  runs it); compile time apart from run time (best of 3, CPU seconds); target gradient <= 5x the forward run;
 - a two-parameter fit of a 60 s ride as a user runs it, ``h2loop fit`` as a process, against ``h2loop run`` of
   the same scenario as a process, both with the compilation cache off (whole process: start-up, compilation,
   work, files; CPU time of the child process, wall time beside it); target <= 40x.
@@ -74,31 +75,55 @@ def gradients(reverse=True):
     theta = jnp.asarray([0.5, 0.006])
     fwd = jax.jit(_loop(120.0, batched=False))
     ref = fwd(jnp.asarray([0.45, 0.0075]))
-    speed_b = _loop(120.0, batched=True)
 
-    def cost(th):
-        return jnp.sum((speed_b(th) - ref) ** 2)
+    def cost_of(batched):
+        speed = _loop(120.0, batched=batched)
+        return lambda th: jnp.sum((speed(th) - ref) ** 2)
 
     def block(f):
         return lambda: jax.block_until_ready(f(theta))
 
-    runs = {"forward run": jax.jit(_loop(120.0, batched=False)),
-            "gradient, forward mode": jax.jit(jax.grad(lambda th: dense_jvp(cost)(th)))}
+    cost_b, cost_p = cost_of(True), cost_of(False)
+    runs = {"forward run": lambda: jax.jit(_loop(120.0, batched=False)),
+            "gradient, forward mode": lambda: jax.jit(jax.grad(lambda th: dense_jvp(cost_b)(th))),
+            "gradient, forward, packed": lambda: jax.jit(jax.grad(lambda th: dense_jvp(cost_p)(th)))}
     if reverse:
-        runs["gradient, reverse mode"] = jax.jit(jax.grad(cost))
+        runs["gradient, reverse mode"] = lambda: jax.jit(jax.grad(cost_b))
+        runs["gradient, reverse, checkpointed"] = lambda: _checkpointed(lambda: jax.jit(jax.grad(cost_b)))
     recs, base = [], None
     grads = {}
-    for name, f in runs.items():
-        first, best, out = timed_cpu(block(f))
+    for name, make in runs.items():
+        first, best, out = timed_cpu(block(make()))
         base = best if base is None else base
         if name != "forward run":
             grads[name] = np.asarray(out)
         recs.append(record("bicycle 120 s: d cost / d (CdA, Cr)", name, best, first - best, cpu=True,
                            ratio_to_forward=best / base))
-    if len(grads) == 2:
-        a, b = grads.values()
-        print(f"forward and reverse gradients agree to {np.max(np.abs(a - b) / np.abs(b)):.1e} (relative)")
+    ref_grad = grads.pop("gradient, forward mode")
+    for name, g in grads.items():
+        print(f"{name} agrees with forward mode to {np.max(np.abs(g - ref_grad) / np.abs(ref_grad)):.1e} (relative)")
     return recs
+
+
+def _checkpointed(make):
+    """``make()`` traced with the engine's scan wrapping each tick in ``jax.checkpoint`` (and called through)."""
+    from h2loop.sim import engine
+
+    plain = engine._scan
+
+    def scan(tick_fn, carry, plan):
+        return plain(jax.checkpoint(tick_fn), carry, plan)
+
+    f = make()
+
+    def call(th):
+        engine._scan = scan
+        try:
+            return f(th)
+        finally:
+            engine._scan = plain
+
+    return call
 
 
 def processes():

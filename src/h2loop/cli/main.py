@@ -193,6 +193,8 @@ def _cmd_fit(args):
                   f"{res.cost:.6g} ({time.perf_counter() - t0:.1f} s)")
     for key, v, (lo, hi) in zip(res.keys, res.values, res.ci95, strict=True):
         console.print(f"  {key} = {v:.6g}   95 % CI [{lo:.6g}, {hi:.6g}]", markup=False)
+    for line in res.target_lines():
+        console.print(line, markup=False)
     for w in res.warnings:
         print(f"h2loop: warning: {w}", file=sys.stderr)
     for name in ("fit.json", "fit.png", "parameters.toml"):

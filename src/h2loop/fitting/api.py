@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..io.run import prepare
-from .cases import Case
 from ..io.table_signal import read_table
+from .cases import Case
 from .problem import make_cases_problem, make_problem
 from .result import FitResult
 from .solve import solve

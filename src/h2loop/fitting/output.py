@@ -37,7 +37,7 @@ def write_fit(out, spec, result) -> dict:
             title = Path(spec.path).name + (f": {spec.description}" if spec.description else "")
             fit_figure(result, tmp / "fit.png", title=title)
             (tmp / "parameters.toml").write_text(parameter_set_toml(params, result, Path(spec.path).name,
-                                                                    name=spec.name))
+                                                                    spec.name, spec.description))
     except OSError as e:
         raise H2loopError(f"cannot write the fit to {str(out)!r}: {e.strerror or e}; nothing was changed "
                           "there") from None
@@ -69,18 +69,19 @@ def base_parameter_set(spec):
     return params
 
 
-def parameter_set_toml(params, result, source: str, name: str | None = None) -> str:
+def parameter_set_toml(params, result, source: str, name: str | None = None, description: str = "") -> str:
     """The parameter set ``params`` with the fitted values (tag ``C``, the fit file as source) as TOML text.
 
     Every other entry is copied as it is, so the file is a complete set: a scenario loads it with
     ``params = "parameters.toml"`` (a path relative to the scenario file). ``name``: the set's name (default
     ``<name of params>_fitted``); a set registered in ``h2loop/params`` must be named as its file.
+    ``description``: what it was fitted to (default: measured data).
     """
     fitted = dict(zip(result.keys, result.values, strict=True))
     ci = dict(zip(result.keys, result.ci95, strict=True))
     lines = ["# Parameter set fitted by h2loop fit: the free parameters carry tag C and the fit file as source.",
              "[set]", f"name = {_toml(name or params.name + '_fitted')}", f"system = {_toml(params.system)}",
-             f"description = {_toml('fitted to measured data: ' + params.description)}",
+             f"description = {_toml((description or 'fitted to measured data') + ': ' + params.description)}",
              f"source = {_toml(f'{source} (h2loop fit), from {params.source}')}", ""]
     for key, p in params.parameters.items():
         value, tag, src = p.value, p.tag, p.source

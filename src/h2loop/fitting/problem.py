@@ -23,10 +23,15 @@ from .cases import Case, make_groups
 from .targets import STATISTICS, as_target, reduce, window_index
 from .transform import Transform
 
-__all__ = ["Problem", "make_problem", "make_cases_problem", "NONFINITE_RESIDUAL", "STATISTICS", "MAIN"]
+__all__ = ["Problem", "make_problem", "make_cases_problem", "NONFINITE_RESIDUAL", "JACOBIAN_LIMIT", "STATISTICS",
+           "MAIN", "dense_jvp"]
 
 NONFINITE_RESIDUAL = 1e8
 """Residual given where the simulation is not finite (a failed design): the optimiser rejects such a step."""
+
+JACOBIAN_LIMIT = 1e8
+"""Largest entry of the Jacobian of the residuals in the internal variables the fit accepts: beyond it a change
+of 1e-8 in one internal variable (about 1e-8 relative in its parameter) would move a residual by one unit."""
 
 MAIN = "scenario"
 """Label of a single-scenario fit's scenario (the one its data are matched against)."""
@@ -107,18 +112,39 @@ class Problem:
 
     def residuals_z(self, z, _args=None):
         """Residuals of the internal (unbounded) parameters, with a forward-mode Jacobian rule (:func:`dense_jvp`)."""
-        return dense_jvp(lambda z: self.residuals(self.transform.to_physical(z)))(z)
+        return dense_jvp(lambda z: self.residuals(self.transform.to_physical(z)), self.jacobian_mode)(z)
+
+    @property
+    def jacobian_mode(self) -> str:
+        """``"rev"`` where a scenario runs on a diffrax solver (no forward mode through its adjoint), else
+        ``"fwd"`` (fewer parameters than residuals: one forward pass carries every direction)."""
+        adaptive = any("diffrax" in type(g.plan.solver).__module__ for g in self.groups)
+        return "rev" if adaptive else "fwd"
 
 
-def dense_jvp(fn):
-    """``fn`` whose derivative is one forward pass for the whole Jacobian, kept as a dense matrix.
+def dense_jvp(fn, mode: str = "fwd"):
+    """``fn`` whose derivative is one pass for the whole Jacobian, kept as a dense matrix.
 
     ``jax.linearize`` (what optimistix's ``jac="fwd"`` uses) of the plain simulation keeps every intermediate
     value of every RK4 stage of every tick for its tangent pass, as reverse mode does, and repeats that pass for
-    each product with the Jacobian; here the primal and all ``n`` tangent directions run together in one
-    simulation (``jax.jacfwd``) and only the ``m x n`` Jacobian is kept (measured on the 60 s bicycle ride with
-    two free parameters: 23.7 s -> 6.7 s of CPU for 28 iterations).
+    each product with the Jacobian; here (``mode="fwd"``) the primal and all ``n`` tangent directions run
+    together in one simulation (``jax.jacfwd``) and only the ``m x n`` Jacobian is kept (measured on the 60 s
+    bicycle ride with two free parameters: 23.7 s -> 6.7 s of CPU for 28 iterations). ``mode="rev"`` takes it
+    in reverse mode (``jax.vjp``, one backward pass per residual, vmapped): the only way through diffrax's
+    adaptive solvers, whose ``RecursiveCheckpointAdjoint`` is a ``custom_vjp`` (no forward mode).
+
+    Where the Jacobian is not finite or exceeds :data:`JACOBIAN_LIMIT`, the residuals are given as
+    :data:`NONFINITE_RESIDUAL`: the optimiser rejects the step, as at a failed simulation. Such exploding
+    sensitivities are those of a loop that chatters (a limiter switching tick by tick): the exact derivative
+    of one path is then no guide to the cost.
     """
+
+    def jacobian(z):
+        if mode == "rev":
+            r, vjp = jax.vjp(fn, z)
+            (J,) = jax.vmap(vjp)(jnp.eye(r.shape[0], dtype=r.dtype))
+            return J, r
+        return jax.jacfwd(lambda x: _twice(fn(x)), has_aux=True)(z)
 
     @jax.custom_jvp
     def f(z):
@@ -127,7 +153,10 @@ def dense_jvp(fn):
     @f.defjvp
     def f_jvp(primals, tangents):
         (z,), (dz,) = primals, tangents
-        J, r = jax.jacfwd(lambda x: _twice(fn(x)), has_aux=True)(z)
+        J, r = jacobian(z)
+        bad = ~jnp.all(jnp.isfinite(J)) | (jnp.max(jnp.abs(J), initial=0.0) > JACOBIAN_LIMIT)
+        r = jnp.where(bad, NONFINITE_RESIDUAL, r)
+        J = jnp.where(bad, 0.0, J)
         return r, J @ dz
 
     return f

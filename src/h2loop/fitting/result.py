@@ -52,6 +52,19 @@ class FitResult:
         """The fitted value of ``key``."""
         return float(self.values[self.keys.index(key)])
 
+    def target_lines(self) -> list[str]:
+        """One line per scalar target: the fitted metric against its target and the misfit (relative, or in
+        percentage points for a gain)."""
+        lines = []
+        for name, t in self.targets.items():
+            got, want = t["fitted"], t["target"]
+            if "relative to" in t:
+                miss = f"{got - want:+.2f} pp"
+            else:
+                miss = f"{100 * (got - want) / abs(want):+.1f} %" if want else f"{got - want:+.3g}"
+            lines.append(f"  target {name}: {got:.4g} (target {want:.4g}, {miss})")
+        return lines
+
     def as_dict(self) -> dict:
         """The content of ``fit.json``."""
         return {
