@@ -6,6 +6,7 @@ computed the fit's way; the published-number file (one column entry per number o
 sources); the fit file and the scenario files, which must state the same targets and scenarios as the module.
 """
 
+import dataclasses
 import re
 import tomllib
 
@@ -17,7 +18,7 @@ from h2loop.fitting import published
 from h2loop.fitting.spec import load_fit
 
 FIT_FILE = "examples/fit/hung2020_fit.toml"
-FIGS_4_10 = re.compile(r"Fig\. (4|5|6|7|8|9|10)\b")
+FIGS_4_10 = re.compile(r"Fig\. (4|5|6|7|8|9|10)(?![0-9])")
 
 
 def _figs_4_10(pub):
@@ -31,6 +32,9 @@ def test_fit_file_states_the_module_targets():
     assert set(expected) | set(published.DERIVED) == set(_figs_4_10(published.load_published()))
     for key, t in expected.items():
         got = spec.targets[key]
+        if got.relative_to is not None and got.relative_to.scenario is None:  # the target's own, by default
+            got = dataclasses.replace(got, relative_to=dataclasses.replace(got.relative_to,
+                                                                           scenario=got.stat.scenario))
         assert (got.stat, got.relative_to, got.value) == (t.stat, t.relative_to, t.value), key
         assert got.weight == pytest.approx(t.weight, rel=1e-5), key
     assert {label: (c.path.name, c.overrides) for label, c in spec.cases.items()} == {
