@@ -23,7 +23,10 @@ EXPECT = {"polarization_curve.py": ["OCV 0.983 V/cell", "efficiency 48.0 %"],
           "fit_coast_down.py": ["converged", "truth 0.42 (inside)", "truth 0.0068 (inside)"],
           "fit_polarisation.py": ["converged", "truth 3e-06 (inside)", "truth 0.12 (inside)", "truth 1.6 (inside)"],
           # eq. (1) of seed 001: DC gain 1 / (1 - 0.9 - 0.04) = 16.67 rpm/V, dominant pole -> 8.43 s
-          "fit_conveyor_step.py": ["converged", "DC gain 16.67 rpm/V, time constant 8.43 s", "fitted to its step"]}
+          "fit_conveyor_step.py": ["converged", "DC gain 16.67 rpm/V, time constant 8.43 s", "fitted to its step"],
+          # every published number of Figs. 4-10 and Table 2's nominal efficiency (26 in
+          # studies/data/hung2020_published.toml), for hung2020 and hung2020_fit
+          "fit_hung2020.py": ["26 published numbers compared", "nominal stack efficiency"]}
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])

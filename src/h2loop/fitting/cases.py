@@ -133,8 +133,10 @@ def make_groups(cases: dict, free: dict, needed: dict) -> tuple[Group, ...]:
     out = []
     for labels in groups.values():
         first = cases[labels[0]]
+        # A lone case keeps the engine's packed invariants (its forward-mode gradient of a 120 s bicycle run:
+        # 5.5x the forward run against 7.0x on the batch plan, compilation 5.7 s against 12 s; bench_fit)
         plan = dataclasses.replace(make_plan(first.system.plant, first.system.controllers, first.scenario),
-                                   batched=True)
+                                   batched=len(labels) > 1)
         wanted = list(dict.fromkeys(c for lab in labels for c, _ in needed.get(lab, ())))
         outputs = None
         logged = []
