@@ -69,8 +69,9 @@ DROPS = ("speed_drop_g17", "speed_drop_g26")
 """Published as drops in %: the target is the gain ``-drop``."""
 DERIVED = ("power_gain_k10_k30",)
 """Published numbers of Figs. 4-10 derived from others (not fitted twice): the k = 10 -> 30 power gain."""
-GAIN_WEIGHT = 0.1
-"""Weight of a gain or drop per percentage point (1 pp counts as a 10 % relative error of an absolute number)."""
+GAIN_WEIGHT = 0.01
+"""Weight of a gain or drop per percentage point: a gain states a ratio (``b / a = 1 + gain / 100``), so 1 pp
+is 1 % of it, weighted as a relative error of an absolute number."""
 
 
 def load_published() -> dict:
