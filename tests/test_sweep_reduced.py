@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from h2loop.io.run import prepare
 
+from h2loop.run import prepare
 from h2loop.sweep import load_sweep, read_results, run_sweep
 from h2loop.sweep.designs import designs
 from h2loop.sweep.reduced import reduction_plan
