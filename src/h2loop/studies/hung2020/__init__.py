@@ -18,10 +18,17 @@ from .study import Family, Hung2020, Results
 __all__ = ["Hung2020", "Results", "Family", "Setup", "FULL", "QUICK", "reproduce"]
 
 
-def reproduce(out_dir, quick: bool = False, progress=None, compare_with: tuple[str, ...] = ()) -> StudyResult:
+COMPARE_WITH = ("hung2020_fit",)
+"""The sets shown beside hung2020 by default: ``hung2020_fit``, the bicycle fitted within physical bounds to the
+paper's Figs. 4-10 (``examples/fit/hung2020_fit.toml``, docs/fitting.md): how close a physically consistent
+model gets to each published number."""
+
+
+def reproduce(out_dir, quick: bool = False, progress=None, compare_with: tuple[str, ...] = COMPARE_WITH
+              ) -> StudyResult:
     """Reproduce the study into ``out_dir/hung2020`` (``quick``: 20 s runs, fewer designs, for tests).
 
-    ``compare_with``: further parameter sets (e.g. a fitted one), each run through the same cases and shown as
-    one more column of the comparison.
+    ``compare_with``: further parameter sets (default :data:`COMPARE_WITH`), each run through the same cases and
+    shown as one more column of the comparison.
     """
     return Hung2020(quick, compare_with).reproduce(out_dir, progress)
