@@ -123,7 +123,7 @@ def test_checker_sees_the_root_and_packages_imported_from_it():
     assert found == {ROOT, "plot", "run"}
 
 
-PYPLOT_PENDING = ("fitting/figure.py",)
+PYPLOT_PENDING: tuple[str, ...] = ()
 """Files that still draw through pyplot (which selects a process-wide backend, ``matplotlib.use("Agg")``) instead
 of :mod:`h2loop.plot.figure`: empty this as they move over."""
 

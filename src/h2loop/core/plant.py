@@ -8,6 +8,7 @@ parameter sets and differentiated for linearisation. States, inputs and outputs 
 from __future__ import annotations
 
 import abc
+from typing import ClassVar
 
 import equinox as eqx
 import jax.numpy as jnp
@@ -66,6 +67,16 @@ class AbstractPlant(eqx.Module):
         return x
 
     # -- optional capabilities (a solver reads them; a plant overrides the ones it has) ------------------
+    own_ticks: ClassVar[bool] = False
+    """True for a plant that advances itself over a controller tick by its own scheme (:meth:`tick_advance`),
+    run by the solver ``"cosim"`` (:class:`h2loop.sim.solvers.PlantTicks`) and by no other."""
+
+    def tick_advance(self, signals, batched=False):
+        """``advance(t0, dt, x, u, p) -> (x1, status)`` over one tick, for a plant with :attr:`own_ticks`
+        (``signals``: the scenario's, for schedules sampled inside the tick; ``batched``: the form traced for a
+        batch of designs). The default plant has none: its solver advances it."""
+        raise NotImplementedError(f"{type(self).__name__} has no tick scheme of its own (own_ticks is False)")
+
     def block_structure(self):
         """The block pattern of ``∂f/∂x``, or ``None`` (the default) when the plant declares none.
 

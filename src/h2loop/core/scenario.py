@@ -21,8 +21,8 @@ SOLVERS = ("rk4", "tsit5", "dopri5", "kvaerno5", "rosenbrock", "ros34pw2", "cosi
 """Solver names of scenario files: fixed-step classical Runge-Kutta; adaptive explicit; adaptive implicit (stiff);
 adaptive linearly implicit ROS3 with block substitution for block lower-triangular Jacobians (stiff, structured);
 the Rosenbrock-W ROS34PW2, which keeps its Jacobian over many steps; the plant's own co-simulation tick scheme
-(a plant with ``tick_advance``, e.g. the ethanol chain, whose components advance each with their own steps
-between ticks). Each names a solver class of :mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``,
+(a plant with ``own_ticks`` and ``tick_advance``, e.g. the ethanol chain, whose components advance each with
+their own steps between ticks). Each names a solver class of :mod:`h2loop.sim.solvers` (``RK4``, ``Tsit5``, ``Dopri5``,
 ``Kvaerno5``, ``ROS3``, ``ROS34PW2``, ``PlantTicks``)."""
 
 

@@ -6,24 +6,21 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..plot.figure import figure, save
+
 __all__ = ["fit_figure"]
 
 
 def fit_figure(result, path, title: str = ""):
     """Draw the data against the fitted (and the start) simulation, residuals underneath; save to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     prob = result.problem
     sim = jax.jit(lambda th: (prob.simulated(th), prob.statistics(th)))  # one compilation for both
     (fitted, fit_stats), (started, start_stats) = (jax.tree_util.tree_map(np.asarray, sim(jnp.asarray(v)))
                                                    for v in (result.values, result.start))
     cols = list(prob.measured)
     n = len(cols) + (1 if prob.targets else 0)
-    fig, axes = plt.subplots(2, n, figsize=(6.4 * n, 5.6), squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 1]}, sharex="col")
+    fig, axes = figure(2, n, figsize=(6.4 * n, 5.6), squeeze=False, gridspec_kw={"height_ratios": [3, 1]},
+                       sharex="col")
     if prob.targets:
         _targets(axes[0, -1], axes[1, -1], prob.targets, start_stats, fit_stats)
     t = prob.times
@@ -42,10 +39,7 @@ def fit_figure(result, path, title: str = ""):
         rax.grid(alpha=0.3)
     text = ", ".join(f"{k.rsplit('.', 1)[-1]} = {v:.4g}" for k, v in zip(result.keys, result.values, strict=True))
     fig.suptitle((title + "\n" if title else "") + text, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path, tight_layout=True)
 
 
 def _targets(ax, rax, targets, start, fitted):

@@ -64,7 +64,7 @@ def _prepare(plant, controller, scenario, plant_params, controller_params):
         raise H2loopError(f"scenario must be a Scenario, not {type(scenario).__name__}")
     ctrls = _controllers(controller)
     solver = from_options(scenario.solver)
-    if callable(getattr(type(plant), "tick_advance", None)) and not isinstance(solver, PlantTicks):
+    if plant.own_ticks and not isinstance(solver, PlantTicks):
         raise ParameterError("simulation.solver", solver.name, f'"cosim" ({type(plant).__name__} brings its own '
                              "tick scheme)")
     plan = make_plan(plant, ctrls, scenario)

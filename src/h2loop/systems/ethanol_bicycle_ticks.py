@@ -21,6 +21,8 @@ parameters (chain spec §6), so a sweep of volume or pressure set-point needs no
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -83,6 +85,7 @@ class ChainTicks(AbstractPlant):
     _unravel: object = eqx.field(static=True)
     _n_chain: int = eqx.field(static=True)
     _outlet: tuple = eqx.field(static=True)
+    own_ticks: ClassVar[bool] = True
 
     def __init__(self, chain, speed, inert_fractions, init, coupling_tick=1.0, reformer_step=0.05,
                  buffer_step=0.1, step=1e-3):

@@ -34,9 +34,10 @@ class PlantTicks(AbstractSolver):
     name: ClassVar[str] = "cosim"
 
     def check(self, plant) -> None:
-        if not callable(getattr(type(plant), "tick_advance", None)):
+        if not plant.own_ticks:
             raise ParameterError("simulation.solver", "cosim",
-                                 f"a plant with its own tick scheme (tick_advance); {type(plant).__name__} has none")
+                                 f"a plant with its own tick scheme (own_ticks, tick_advance); "
+                                 f"{type(plant).__name__} has none")
 
     def with_signals(self, signals) -> PlantTicks:
         return dataclasses.replace(self, signals=dict(signals))
