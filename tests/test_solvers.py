@@ -5,6 +5,7 @@ solution of a linear plant with held inputs); scipy's solve_ivp BDF at rtol 1e-1
 """
 
 import dataclasses
+import typing
 
 import equinox as eqx
 import jax
@@ -175,3 +176,32 @@ def test_ros3_carried_equals_restarted_and_scipy_on_the_reformer():
     for carry, xs in runs.items():
         assert np.max(np.abs(xs - ref) / scale) < 2e-6, carry
     assert np.max(np.abs(runs[True] - runs[False]) / scale) < 2e-6
+
+
+class _OwnTicks(LinearPlant):
+    """A lag that advances itself over a tick exactly (x1 = e^{-dt} x + (1 - e^{-dt}) u): a plant with its own
+    tick scheme, declared on the base class's capability ``own_ticks``."""
+
+    own_ticks: typing.ClassVar[bool] = True
+
+    def tick_advance(self, signals, batched=False):
+        def advance(t0, dt, x, u, p):
+            a = jnp.exp(-dt)
+            return a * x + (1.0 - a) * u, jnp.asarray(0)
+
+        return advance
+
+
+def test_a_plant_with_its_own_tick_scheme_runs_only_on_cosim():
+    """Oracle: the exact discrete lag (ZOH input), x(t) = 1 − e^{−t} under a unit step; the capability is declared
+    (``own_ticks``), not probed: a plain plant on ``cosim`` and an own-ticks plant on RK4 are refused."""
+    names = {"states": [("x", "-")], "inputs": [("u", "-")]}
+    plant = _OwnTicks([[-1.0]], [[1.0]], **names)
+    sc = Scenario(5.0, {"u": Step(0.0, 0.0, 1.0)}, solver=SolverOptions("cosim"), log_interval=1.0)
+    tr = simulate(plant, None, sc)
+    np.testing.assert_allclose(np.asarray(tr["x [-]"]), 1.0 - np.exp(-np.arange(6.0)), rtol=1e-14, atol=1e-15)
+    assert not LinearPlant.own_ticks
+    with pytest.raises(ParameterError, match="cosim"):
+        simulate(plant, None, dataclasses.replace(sc, solver=SolverOptions("rk4", 0.1)))
+    with pytest.raises(ParameterError, match="own tick scheme"):
+        simulate(LinearPlant([[-1.0]], [[1.0]], **names), None, sc)
