@@ -30,8 +30,11 @@ def test_quick_reproduction_writes_every_output(quick):
     d = out / "hung2020"
     with (d / "comparison.csv").open() as f:
         rows = list(csv.DictReader(f))
-    assert tuple(rows[0]) == COLUMNS
+    assert tuple(rows[0]) == COLUMNS + hung2020.COMPARE_WITH  # the fitted set's column beside hung2020's
+    assert hung2020.COMPARE_WITH == ("hung2020_fit",)
     assert len(rows) == len(res.rows) >= 20
+    fitted = [r for r in rows if r["reproduced"] and r["hung2020_fit"]]
+    assert len(fitted) >= 10 and any(r["hung2020_fit"] != r["reproduced"] for r in fitted)  # another set ran
     names = {p.name for p in res.figures}
     for n in (3, 4, 5, 6, 7, 8, 9, 10):
         assert any(name.startswith(f"fig{n:02d}_") for name in names), n
