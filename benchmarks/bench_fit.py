@@ -39,7 +39,7 @@ from h2loop.run import prepare
 from h2loop.sim.engine import run
 from h2loop.sim.plan import make_plan
 
-from .common import print_table, record
+from .common import print_table, record, timed
 
 ROOT = Path(__file__).resolve().parents[1]
 KEYS = ("plant.bike.drag_area", "plant.bike.rolling_coefficient")
@@ -59,15 +59,7 @@ def _loop(duration, batched):
 
 def timed_cpu(fn, repeat=3):
     """``(first, best, result)`` in CPU seconds of this process (the machine is shared: wall time wanders)."""
-    t0 = time.process_time()
-    result = fn()
-    first = time.process_time() - t0
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.process_time()
-        result = fn()
-        best = min(best, time.process_time() - t0)
-    return first, best, result
+    return timed(fn, repeat, clock=time.process_time)
 
 
 def gradients(reverse=True):

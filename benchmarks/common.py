@@ -5,16 +5,17 @@ from __future__ import annotations
 import time
 
 
-def timed(fn, repeat: int = 3):
-    """Call ``fn`` once (compile + run), then ``repeat`` times; return ``(first_s, best_s, result)``."""
-    t0 = time.perf_counter()
+def timed(fn, repeat: int = 3, clock=time.perf_counter):
+    """Call ``fn`` once (compile + run), then ``repeat`` times; return ``(first_s, best_s, result)`` by ``clock``
+    (wall time; ``time.process_time`` for CPU time when the machine is shared)."""
+    t0 = clock()
     result = fn()
-    first = time.perf_counter() - t0
+    first = clock() - t0
     best = float("inf")
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         result = fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return first, best, result
 
 

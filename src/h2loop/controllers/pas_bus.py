@@ -26,7 +26,7 @@ from ..core.controller import AbstractController
 from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
-from .pas_pi import PAS_PI_PARAMETERS
+from .pas_pi import PAS_PI_PARAMETERS, assist_share
 
 __all__ = ["PasBus", "PAS_BUS_PARAMETERS"]
 
@@ -107,9 +107,7 @@ class PasBus(AbstractController):
         tau_bar, integ = state
         ts = self.sample_time
         v = y["speed"]
-        tau_c = p["crank_length"] * p["pedal_force"] * jnp.abs(jnp.cos(y["crank angle"]))
-        tau_bar = tau_bar + (ts / p["filter_time"]) * (tau_c - tau_bar)
-        s = jnp.clip(tau_bar / p["full_assist_torque"], 0.0, 1.0)
+        tau_bar, s = assist_share(y, tau_bar, ts, p)
         taper = jnp.clip((p["cutoff_speed"] - v) / (p["cutoff_speed"] - p["taper_speed"]), 0.0, 1.0)
         c = jnp.where(p["cutoff"] > 0.5, taper, 1.0)
         v_ref = jnp.asarray(p["speed_reference"], dtype=float)

@@ -28,7 +28,7 @@ from ..core.declare import Param
 from ..core.errors import ParameterError
 from .fuzzy import MamdaniFIS
 from .fuzzy_pid import kp_scheduler
-from .pas_pi import PAS_PI_PARAMETERS, PasPI
+from .pas_pi import PAS_PI_PARAMETERS, PasPI, assist_share
 
 __all__ = ["PasFuzzyPID", "PAS_FUZZY_PARAMETERS"]
 
@@ -63,9 +63,7 @@ class PasFuzzyPID(PasPI):
         tau_bar, integ = state
         ts = self.sample_time
         v = y["speed"]
-        tau_c = p["crank_length"] * p["pedal_force"] * jnp.abs(jnp.cos(y["crank angle"]))
-        tau_bar = tau_bar + (ts / p["filter_time"]) * (tau_c - tau_bar)
-        s = jnp.clip(tau_bar / p["full_assist_torque"], 0.0, 1.0)
+        tau_bar, s = assist_share(y, tau_bar, ts, p)
         e = p["speed_reference"] - v
         e_scale = (p["u_max"] - p["nominal_ratio"]) / p["kp"]
         gain = 2.0 * p["kp"] * self.fis(e / e_scale, y[self.power] / p["p_scale"])

@@ -32,7 +32,16 @@ from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.variable import Variable
 
-__all__ = ["PasPI", "PAS_PI_KEYS", "PAS_PI_PARAMETERS"]
+__all__ = ["PasPI", "PAS_PI_KEYS", "PAS_PI_PARAMETERS", "assist_share"]
+
+
+def assist_share(y, tau_bar, ts, p):
+    """``(τ̄_n, s_n)``: the rider's crank torque τ_c = l_c F_h |cos θ| low-pass filtered over one sample ``ts``
+    (τ̄_n = τ̄_{n-1} + (T_s/T_f)(τ_c − τ̄_{n-1})) and the assist share s_n = clamp(τ̄_n / τ_full, 0, 1), shared
+    by the PAS speed laws (PI, fuzzy-PID, the hybrid's bus law)."""
+    tau_c = p["crank_length"] * p["pedal_force"] * jnp.abs(jnp.cos(y["crank angle"]))
+    tau_bar = tau_bar + (ts / p["filter_time"]) * (tau_c - tau_bar)
+    return tau_bar, jnp.clip(tau_bar / p["full_assist_torque"], 0.0, 1.0)
 
 PAS_PI_PARAMETERS = (
     Param("pas.filter_time", "s", path=("filter_time",)), Param("pas.full_assist_torque", "N m",
@@ -115,9 +124,7 @@ class PasPI(AbstractController):
         tau_bar, integ = state
         ts = self.sample_time
         v = y["speed"]
-        tau_c = p["crank_length"] * p["pedal_force"] * jnp.abs(jnp.cos(y["crank angle"]))
-        tau_bar = tau_bar + (ts / p["filter_time"]) * (tau_c - tau_bar)
-        s = jnp.clip(tau_bar / p["full_assist_torque"], 0.0, 1.0)
+        tau_bar, s = assist_share(y, tau_bar, ts, p)
         e = p["speed_reference"] - v
         on = p["speed_control"] > 0.5
         u = jnp.where(on, p["nominal_ratio"] + p["kp"] * e + integ, p["nominal_ratio"])
