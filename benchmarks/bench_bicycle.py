@@ -13,10 +13,11 @@ Workloads (reference specification, section 2):
   design written to Parquet), wall time including compilation (``--no-sweep-file`` skips it);
 - baseline in the same process: scipy ``solve_ivp`` (RK45, rtol 1e-8, atol 1e-10) restarted on every 10 ms
   interval with d and G held, on the same equations written here in plain numpy (with the same controller
-  in Python), for the single scenario.
+  in Python), for the single scenario; for the sweep, the C reference of the spec (``benchmarks/ebike_flat.c``,
+  ``-O3 -march=native``, one design after another on one thread; target: h2loop's batch <= 0.35x its time).
 
-Run: ``python -m benchmarks.bench_bicycle`` (``--no-sweep`` or ``--no-scipy`` to skip a part, ``--threads`` to
-also run the sweep as two halves on two threads).
+Run: ``python -m benchmarks.bench_bicycle`` (``--no-sweep``, ``--no-scipy`` or ``--no-c`` to skip a part, ``--threads``
+to also run the sweep as two halves on two threads).
 """
 
 from __future__ import annotations
@@ -116,6 +117,25 @@ def sweep_params(system):
     return h2loop.sim.stack(designs)
 
 
+def c_reference_row(trs, h2loop_s):
+    """The same 1000-design grid through the C reference (``benchmarks/ebike_flat.c``, one thread), its agreement
+    with h2loop's batch on x, E_fc and n_H2 at 120 s, and h2loop's time as a fraction of the C time."""
+    import tempfile
+
+    from . import c_reference
+
+    if c_reference.compiler() is None:
+        print("C reference skipped: no C compiler")
+        return None
+    designs = [(10 + 30 * a / 39, 1 + 2.5 * b / 24) for a in range(40) for b in range(25)]
+    with tempfile.TemporaryDirectory() as tmp:
+        out, seconds = c_reference.ride(c_reference.build(tmp), designs, T_END)
+    got = np.stack([trs["distance [m]"][:, -1], trs["stack energy [J]"][:, -1], trs["hydrogen used [mol]"][:, -1]], 1)
+    rel = float(np.max(np.abs(got - out[:, [0, 2, 3]]) / np.maximum(np.abs(out[:, [0, 2, 3]]), 1e-6)))
+    return record("bicycle: 1000-design sweep (40 x 25), 120 s", "C reference, 1 thread (baseline)", seconds,
+                  designs=1000, max_rel_vs_h2loop=rel, h2loop_over_c=h2loop_s / seconds)
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     ps = params.load("hung2020").with_overrides({"controller.speed_control": True})
@@ -145,6 +165,8 @@ def main(argv=None):
         recs.append(record("bicycle: 1000-design sweep (40 x 25), 120 s", "h2loop batch (vmap)", best_s,
                            first_s - best_s, designs=1000, p_fc_max_design_W=float(p_mean.max()),
                            failed=int(np.sum(trs.status != 0))))
+        c_row = c_reference_row(trs, best_s) if "--no-c" not in argv else None
+        recs += [c_row] if c_row else []
         if "--threads" in argv:  # two halves of 500 designs on two threads (XLA releases the GIL)
             from concurrent.futures import ThreadPoolExecutor
 
@@ -181,7 +203,10 @@ def main(argv=None):
     print(f"single scenario: {1e3 * r0['wall_s']:.1f} ms after compile (target 45 ms), compile "
           f"{r0['compile_s']:.2f} s (target 1 s)")
     for r in recs[1:]:
-        if r["implementation"].startswith("scipy"):
+        if r["implementation"].startswith("C reference"):
+            print(f"C reference: {r['wall_s']:.2f} s on one thread; h2loop batch = {r['h2loop_over_c']:.2f}x it "
+                  f"(target 0.35x); x, E_fc, n_H2 agree to {r['max_rel_vs_h2loop']:.1e} relative")
+        elif r["implementation"].startswith("scipy"):
             print(f"scipy baseline: {r['wall_s']:.2f} s = {r['wall_s'] / r0['wall_s']:.0f}x the h2loop run; "
                   f"final distance differs by {r['rel_distance_vs_rk4']:.1e} relative")
         elif r["compile_s"] is None:
