@@ -7,24 +7,27 @@ Workloads (issues 5 and 15):
 - open loop, +10 % ethanol feed step at t = 0, 1000 s logged every 1 s (1 s ticks): h2loop ``simulate`` with
   the Rosenbrock-W ``ROS34PW2`` (rtol 1e-6, atol 1e-10; Jacobian kept over steps and ticks), with ``ROS3``
   carrying its state across ticks, and with ``ROS3`` restarted at every tick (``carry=False``); baselines
-  SUNDIALS CVODE (scikit-sundae, BDF, sparse SuperLU_MT) and scipy ``solve_ivp(method="BDF")``, each one call
-  over the 1001 output times; target h2loop (the first row) <= 1.0x CVODE and <= 0.2x scipy, compile <= 2 s;
+  SUNDIALS CVODE (scikit-sundae, BDF, with the sparse SuperLU_MT solver and with the banded solver, the faster
+  of the two here) and scipy ``solve_ivp(method="BDF")``, each one call over the 1001 output times; target
+  h2loop (the first row) <= 1.0x CVODE and <= 0.2x scipy, compile <= 2 s;
 - structure 1 (F_E -> F_H2, F_W -> F_CO) under the Table 3 PI gains with 1 s ticks, the Fig. 1 set-point
   scenario (+10 % CO at 50 s, +10 % H2 at 400 s): h2loop ``simulate`` (ROS34PW2, ROS3) against the same PI law
-  in Python around scipy BDF (restarted every tick, first step carried) and CVODE (stopped at every tick).
+  in Python around scipy BDF (restarted every tick, first step carried) and CVODE (sparse and banded, one
+  instance stopped at every tick).
 
 The baselines' settings (:mod:`.reformer_baselines`): the JAX-compiled right-hand side and exact sparse
 Jacobian, the AD sparsity pattern, same tolerances. Their model compilation is done before timing; h2loop's
-compile time is the first call minus a later one. Each h2loop row is the best of 3 runs, each baseline of 2;
-``wall_s`` is elapsed time, ``cpu_s`` the process's CPU time of the same best run (steadier on a loaded
-machine; all of these run on one thread).
+compile time is the first call minus the fastest later one. The rows run in alternation (every row once per
+round, ``--rounds`` rounds; the closed loop's sparse CVODE and scipy rows once, they take seconds) and each keeps
+its fastest call; ``wall_s`` is elapsed time, ``cpu_s`` the process's CPU time of the same call (steadier on a
+loaded machine; all of these run on one thread).
 
-Run: ``python -m benchmarks.bench_reformer [--horizon 1000] [--no-baselines]``.
+Run: ``python -m benchmarks.bench_reformer [--horizon 1000] [--rounds 3] [--no-baselines] [--open-only]``.
 """
 
 from __future__ import annotations
 
-import sys
+import argparse
 import time
 
 import jax
@@ -45,84 +48,109 @@ RTOL, ATOL = 1e-6, 1e-10
 OPEN = "reformer open loop +10% F_E, 1000 s, 1 s ticks"
 
 
-def _best(fn, repeat=2):
-    """``(wall_s, cpu_s, result)`` of the fastest of ``repeat`` calls."""
-    best, out = (float("inf"), float("inf")), None
-    for _ in range(repeat):
-        t0, c0 = time.perf_counter(), time.process_time()
-        out = fn()
-        best = min(best, (time.perf_counter() - t0, time.process_time() - c0))
-    return *best, out
+def _alternate(rows, rounds):
+    """Time ``rows`` (``(label, fn, most_runs)``) in alternation: each round calls every row once (a row at most
+    ``most_runs`` times in all); returns ``{label: (wall_s, cpu_s, result)}`` of each row's fastest call."""
+    best = {}
+    for r in range(rounds):
+        for label, fn, most in rows:
+            if r >= most:
+                continue
+            t0, c0 = time.perf_counter(), time.process_time()
+            out = fn()
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            if label not in best or (wall, cpu) < best[label][:2]:
+                best[label] = (wall, cpu, out)
+    return best
 
 
-def _timed(fn, repeat=3):
-    """``(compile_s, wall_s, cpu_s, result)``: the first call minus the best of ``repeat`` later ones."""
+def _first(fn):
+    """Seconds of the first call of ``fn`` (compilation and one run)."""
     t0 = time.perf_counter()
     fn()
-    first = time.perf_counter() - t0
-    wall, cpu, out = _best(fn, repeat)
-    return first - wall, wall, cpu, out
+    return time.perf_counter() - t0
 
 
 OURS = (("h2loop ROS34PW2 (Jacobian kept)", ROS34PW2(RTOL, ATOL)), ("h2loop ROS3 (state carried)", ROS3(RTOL, ATOL)),
         ("h2loop ROS3 (restarted)", ROS3(RTOL, ATOL, carry=False)))
 
 
-def open_loop(plant, model, recs, with_baselines):
+def _ratios(recs, first, ours, theirs, rel):
+    """Records of the baselines in ``theirs`` (label -> (wall, cpu, result)) with h2loop's first row's ratios."""
+    h2 = recs[first]
+    for label, (wall, cpu, out) in theirs.items():
+        recs.append(record(h2["workload"], label, wall, None, cpu_s=cpu, h2loop_ratio=h2["wall_s"] / wall,
+                           h2loop_cpu_ratio=h2["cpu_s"] / cpu, max_rel_diff=float(rel(out, ours))))
+
+
+def open_loop(plant, model, recs, with_baselines, rounds):
     p = plant.params
     u = np.asarray(plant.nominal_inputs(p)) * np.array([1.1, 1, 1, 1, 1, 1])
     sig = {v.name: float(u[i]) for i, v in enumerate(plant.inputs)}
     sig["F_E"] = Step(0.0, float(plant.nominal_inputs(p)[0]), float(u[0]))
     cols = [v.label for v in plant.states]
-    ours, first = [], len(recs)
-    for label, solver in OURS:
-        sc = Scenario(1000.0, sig, solver=solver, tick=1.0)
-        comp, wall, cpu, tr = _timed(lambda sc=sc: simulate(plant, None, sc))
-        ours.append(np.stack([tr[c] for c in cols], axis=1))
-        recs.append(record(OPEN, label, wall, comp, cpu_s=cpu))
     x0, t_out = np.asarray(plant.initial_state(p)), np.arange(1001.0)
-    for r, xs in zip(recs[first + 1:], ours[1:], strict=True):
-        r["max_rel_diff_first"] = float(np.max(np.abs(xs - ours[0]) / (np.abs(ours[0]) + ATOL / RTOL)))
-    if not with_baselines:
-        return
-    h2 = recs[first]
-    for label, fn in (("SUNDIALS CVODE (sparse)", cvode_open_loop), ("scipy BDF (sparse jac)", scipy_open_loop)):
-        wall, cpu, ys = _best(lambda fn=fn: fn(model, x0, u, t_out, RTOL, ATOL))
-        rel = np.max(np.abs(ys - ours[0]) / (np.abs(ys) + ATOL / RTOL))
-        recs.append(record(OPEN, label, wall, None, cpu_s=cpu, h2loop_ratio=h2["wall_s"] / wall,
-                           h2loop_cpu_ratio=h2["cpu_s"] / cpu, max_rel_diff=float(rel)))
+
+    def ours(solver):
+        tr = simulate(plant, None, Scenario(1000.0, sig, solver=solver, tick=1.0))
+        return np.stack([tr[c] for c in cols], axis=1)
+
+    rows = [(label, lambda s=s: ours(s), rounds) for label, s in OURS]
+    firsts = {label: _first(fn) for label, fn, _ in rows}
+    base = [("SUNDIALS CVODE (sparse)", lambda: cvode_open_loop(model, x0, u, t_out, RTOL, ATOL, "sparse"), rounds),
+            ("SUNDIALS CVODE (band)", lambda: cvode_open_loop(model, x0, u, t_out, RTOL, ATOL, "band"), rounds),
+            ("scipy BDF (sparse jac)", lambda: scipy_open_loop(model, x0, u, t_out, RTOL, ATOL), rounds)]
+    best = _alternate(rows + (base if with_baselines else []), rounds)
+    first = len(recs)
+    ref_x = best[OURS[0][0]][2]
+    for label, _, _ in rows:
+        wall, cpu, xs = best[label]
+        rel = float(np.max(np.abs(xs - ref_x) / (np.abs(ref_x) + ATOL / RTOL)))
+        recs.append(record(OPEN, label, wall, firsts[label] - wall, cpu_s=cpu, max_rel_diff_first=rel))
+    if with_baselines:
+        _ratios(recs, first, ref_x, {k: best[k] for k, _, _ in base},
+                lambda ys, xs: np.max(np.abs(ys - xs) / (np.abs(ys) + ATOL / RTOL)))
 
 
-def closed(system, model, horizon, recs, with_baselines):
+def closed(system, model, horizon, recs, with_baselines, rounds):
     plant = system.plant
     wl = f"reformer S1 closed loop {horizon:g} s, 1 s ticks"
+    keys = ("F_H2 [mol/s]", "F_CO [mol/s]", "F_E [mol/s]", "F_W [mol/s]")
+
+    def ours(solver):
+        tr = simulate(plant, system.controllers, Scenario(horizon, dict(system.signals), solver=solver))
+        return np.array([tr[k][-1] for k in keys])
+
+    rows = [(label, lambda s=s: ours(s), rounds) for label, s in OURS[:2]]
+    firsts = {label: _first(fn) for label, fn, _ in rows}
+    base = [("SUNDIALS CVODE (sparse, tstop)", "cvode", 1), ("SUNDIALS CVODE (band, tstop)", "cvode-band", rounds),
+            ("scipy BDF (first step carried)", "scipy", 1)]
+    base = [(label, lambda b=b: closed_loop(model, system, horizon, RTOL, ATOL, b), n) for label, b, n in base]
+    best = _alternate(rows + (base if with_baselines else []), rounds)
     first = len(recs)
-    for label, solver in OURS[:2]:
-        sc = Scenario(horizon, dict(system.signals), solver=solver)
-        comp, wall, cpu, tr = _timed(lambda sc=sc: simulate(plant, system.controllers, sc), repeat=2)
-        recs.append(record(wl, label, wall, comp, cpu_s=cpu))
-        if len(recs) == first + 1:
-            ours = np.array([tr[k][-1] for k in ("F_H2 [mol/s]", "F_CO [mol/s]", "F_E [mol/s]", "F_W [mol/s]")])
-    if not with_baselines:
-        return
-    h2 = recs[first]
-    for label, backend in (("SUNDIALS CVODE (tstop)", "cvode"), ("scipy BDF (first step carried)", "scipy")):
-        wall, cpu, theirs = _best(lambda b=backend: closed_loop(model, system, horizon, RTOL, ATOL, b), repeat=1)
-        recs.append(record(wl, label, wall, None, cpu_s=cpu, h2loop_ratio=h2["wall_s"] / wall,
-                           h2loop_cpu_ratio=h2["cpu_s"] / cpu, max_rel_diff=float(np.max(np.abs(ours / theirs - 1)))))
+    for label, _, _ in rows:
+        wall, cpu, _ = best[label]
+        recs.append(record(wl, label, wall, firsts[label] - wall, cpu_s=cpu))
+    if with_baselines:
+        _ratios(recs, first, best[rows[0][0]][2], {k: best[k] for k, _, _ in base},
+                lambda theirs, mine: np.max(np.abs(mine / theirs - 1)))
 
 
-def main(horizon: float = 1000.0, with_baselines: bool = True):
+def main(horizon: float = 1000.0, with_baselines: bool = True, rounds: int = 3, closed_loop_too: bool = True):
     system = ref.build(params.load("garcia2012"))
     plant = system.plant
     p = plant.params
     recs = []
     ss = jax.jit(lambda u: march(u, p, plant.nodes)[0])
-    comp, wall, cpu, _ = _timed(lambda: ss(plant.nominal_inputs(p) * 1.001).block_until_ready(), repeat=20)
-    recs.append(record("reformer steady state (N=15, 285 states)", "h2loop march (jit)", wall, comp, cpu_s=cpu))
+    run_ss = lambda: ss(plant.nominal_inputs(p) * 1.001).block_until_ready()  # noqa: E731
+    first = _first(run_ss)
+    wall, cpu, _ = _alternate([("march", run_ss, 20)], 20)["march"]
+    recs.append(record("reformer steady state (N=15, 285 states)", "h2loop march (jit)", wall, first - wall,
+                       cpu_s=cpu))
     model = JaxModel(plant) if with_baselines else None
-    open_loop(plant, model, recs, with_baselines)
-    closed(system, model, horizon, recs, with_baselines)
+    open_loop(plant, model, recs, with_baselines, rounds)
+    if closed_loop_too:
+        closed(system, model, horizon, recs, with_baselines, rounds)
     print_table(recs)
     for r in recs:
         if "h2loop_ratio" in r:
@@ -131,7 +159,15 @@ def main(horizon: float = 1000.0, with_baselines: bool = True):
     return recs
 
 
+def _args(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.bench_reformer", description=__doc__.split("\n")[0])
+    ap.add_argument("--horizon", type=float, default=1000.0, help="closed-loop length [s] (default 1000)")
+    ap.add_argument("--rounds", type=int, default=3, help="alternated rounds per row (default 3)")
+    ap.add_argument("--no-baselines", action="store_true", help="h2loop rows only")
+    ap.add_argument("--open-only", action="store_true", help="skip the closed loop")
+    return ap.parse_args(argv)
+
+
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    h = float(args[args.index("--horizon") + 1]) if "--horizon" in args else 1000.0
-    main(h, "--no-baselines" not in args)
+    a = _args()
+    main(a.horizon, not a.no_baselines, a.rounds, not a.open_only)

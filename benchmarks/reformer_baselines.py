@@ -4,7 +4,11 @@ Both get the strongest settings they allow: the right-hand side ``jax.jit(plant.
 exact Jacobian from JAX (forward-mode products on the plant's coloured column blocks, scattered into a sparse
 matrix), its sparsity pattern from AD (the nonzeros of the dense ``jax.jacfwd`` at two states, checked to lie
 inside the declared block pattern), the same rtol/atol, and in the closed loop the last step size carried to the
-next tick. CVODE uses the sparse SuperLU_MT solver; scipy BDF its sparse LU (``splu``).
+next tick. CVODE runs with each of its direct linear solvers that fit the Jacobian's structure: the sparse
+SuperLU_MT solver (``linsolver="sparse"``) and the banded one (``"band"``, the bandwidths of the AD pattern:
+97 below and 7 above the diagonal at N = 15), the Jacobian given as values in either case; on this plant the
+banded solver is the faster (open loop about 13x, the same steps and Jacobians), so it is CVODE's strongest
+setting. scipy BDF uses its sparse LU (``splu``).
 """
 
 from __future__ import annotations
@@ -57,6 +61,8 @@ class JaxModel:
 
         self._jv = jax.jit(csc_values)
         self.n, self.nnz = n, S.nnz
+        self.rows, self.cols = rows, cols
+        self.bands = int(np.max(rows - cols)), int(np.max(cols - rows))
         self.warm(x0, u0)
 
     def warm(self, x, u):
@@ -76,22 +82,30 @@ class JaxModel:
         return csc_matrix((self.jac_values(x, u), S.indices, S.indptr), shape=S.shape)
 
 
-def _cvode(model, uref, rtol, atol, **kw):
+def _cvode(model, uref, rtol, atol, linsolver="sparse"):
+    """A CVODE BDF instance on ``model`` under the inputs ``uref[0]``; ``linsolver`` ``"sparse"`` or ``"band"``."""
     from sksundae.cvode import CVODE
 
     def rhs(t, y, yp):
         yp[:] = model.f(y, uref[0])
 
-    def jac(t, y, yp, JJ):
-        JJ[:] = model.jac_values(y, uref[0])
+    if linsolver == "sparse":
+        def jac(t, y, yp, JJ):
+            JJ[:] = model.jac_values(y, uref[0])
 
-    return CVODE(rhs, method="BDF", rtol=rtol, atol=atol, linsolver="sparse", sparsity=model.sparsity,
-                 jacfn=jac, max_num_steps=100_000, **kw)
+        kw = {"sparsity": model.sparsity}
+    else:  # banded: a dense (n, n) template of which the solver reads the band
+        def jac(t, y, yp, JJ):
+            JJ[model.rows, model.cols] = model.jac_values(y, uref[0])
+
+        kw = {"lband": model.bands[0], "uband": model.bands[1]}
+    return CVODE(rhs, method="BDF", rtol=rtol, atol=atol, linsolver=linsolver, jacfn=jac, max_num_steps=100_000,
+                 **kw)
 
 
-def cvode_open_loop(model, x0, u, t_out, rtol, atol):
+def cvode_open_loop(model, x0, u, t_out, rtol, atol, linsolver="sparse"):
     """CVODE over ``t_out`` (one call, its state carried across the output times); returns the states."""
-    sol = _cvode(model, [jnp.asarray(u)], rtol, atol).solve(t_out, x0)
+    sol = _cvode(model, [jnp.asarray(u)], rtol, atol, linsolver).solve(t_out, x0)
     if not sol.success:
         raise RuntimeError(f"CVODE failed: {sol.message}")
     return sol.y
@@ -111,8 +125,9 @@ def closed_loop(model, system, horizon, rtol, atol, backend="scipy"):
     """Structure 1 under its PI law in Python, the plant advanced tick by tick with the inputs held.
 
     ``backend="scipy"``: one BDF solve per tick, the last step size carried as ``first_step``.
-    ``backend="cvode"``: one CVODE instance for the whole run, stopped at every tick (``tstop``), its
-    step size, order and Jacobian carried; the inputs change between ticks. Returns final (F_H2, F_CO, F_E, F_W).
+    ``backend="cvode"`` (sparse) or ``"cvode-band"``: one CVODE instance for the whole run, stopped at every tick
+    (``tstop``), its step size, order and Jacobian carried; the inputs change between ticks. Returns final
+    (F_H2, F_CO, F_E, F_W).
     """
     plant, ctrl = system.plant, system.controllers[0]
     cp = {k: np.asarray(v) for k, v in ctrl.loop_arrays(ctrl.params).items()}
@@ -123,8 +138,8 @@ def closed_loop(model, system, horizon, rtol, atol, backend="scipy"):
     n, sig, h = int(round(horizon / ts)), system.signals, None
     uref = [jnp.asarray(u)]
     cv = None
-    if backend == "cvode":
-        cv = _cvode(model, uref, rtol, atol)
+    if backend.startswith("cvode"):
+        cv = _cvode(model, uref, rtol, atol, "band" if backend == "cvode-band" else "sparse")
         cv.init_step(0.0, x)
     for k in range(n + 1):
         t = k * ts

@@ -147,18 +147,22 @@ def _solve(fac, rhs, pat: BlockPattern, unroll: bool = False):
 
     ``unroll``: one static slice per block instead of a ``lax.scan`` over blocks, whose every iteration reads
     and writes the whole carried array: on the reformer's 45 blocks a ROS34PW2 run takes about 0.56× the time
-    (bitwise the same numbers), its compilation about 1.3× (measured in one process, CPU time)."""
+    (bitwise the same numbers), its compilation about 1.3× (measured in one process, CPU time). The unrolled
+    products are written as element-wise products summed over the last axis, not as ``dot``: XLA's CPU backend
+    runs each small ``dot`` as a library call of its own, the element-wise form as fused loops (a solve on the
+    reformer's 45 blocks 9.7 → 5.0 µs CPU, compiled in 1.0 s instead of 1.4 s; equal to rounding)."""
     Minv, G, H = fac
     r = jnp.concatenate([rhs, jnp.zeros((1,))])[jnp.asarray(pat.pad_idx)]
+    if unroll:
+        c = jnp.sum(Minv * r[:, None, :], axis=2)
+        ks = []
+        for b in range(pat.nb):
+            k = c[b] if b == 0 else c[b] + jnp.sum(G[b] * ks[b - 1][None, :], axis=1)
+            ks.append(k if pat.far[b] < 0 else k + jnp.sum(H[b] * ks[pat.far[b]][None, :], axis=1))
+        return jnp.concatenate(ks)[jnp.asarray(pat.unpad_pos)]
     c = jnp.einsum("bij,bj->bi", Minv, r)
     if pat.nb == 1:
         return c.reshape(-1)[jnp.asarray(pat.unpad_pos)]
-    if unroll:
-        ks = []
-        for b in range(pat.nb):
-            k = c[b] if b == 0 else c[b] + G[b] @ ks[b - 1]
-            ks.append(k if pat.far[b] < 0 else k + H[b] @ ks[pat.far[b]])
-        return jnp.concatenate(ks)[jnp.asarray(pat.unpad_pos)]
     has_far = any(f >= 0 for f in pat.far)
 
     def body(K, xs):

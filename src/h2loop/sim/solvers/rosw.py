@@ -142,7 +142,10 @@ def _lin(f, t, x, pat):
 
 
 def _stages(f, pat, t, x, h, fac, dfdt):
-    """The four stages and ``f`` at the new point, as one loop: ``(x_new, err, f(t + h, x_new))``."""
+    """The four stages and ``f`` at the new point, as one loop: ``(x_new, err, f(t + h, x_new))``.
+
+    The fifth iteration also solves (its result is dropped): one more solve is cheaper than a ``lax.cond`` around
+    every stage's solve (the reformer's open loop 16.6 → 12.8 ms CPU with the element-wise solve)."""
     A, C, m, e, alpha, gammas = TAB.dense()
     s = TAB.stages
     A5 = jnp.asarray(np.vstack([A, m]))  # iteration s evaluates f at x_new = x + Σ m_j K_j
@@ -150,11 +153,10 @@ def _stages(f, pat, t, x, h, fac, dfdt):
     al5 = jnp.asarray(np.append(alpha, 1.0))
     g5 = jnp.asarray(np.append(gammas, 0.0))
 
-    def body(K, i):
-        F = f(t + al5[i] * h, x + A5[i] @ K)
-        rhs = F + (C5[i] @ K) / h + (h * g5[i]) * dfdt
-        K = jax.lax.cond(i < s, lambda: K.at[i].set(_solve(fac, rhs, pat, unroll=pat.nb <= UNROLL)), lambda: K)
-        return K, F
+    def body(K, i):  # K has a spare last row, written by the end-point iteration: no branch in the loop
+        F = f(t + al5[i] * h, x + A5[i] @ K[:s])
+        rhs = F + (C5[i] @ K[:s]) / h + (h * g5[i]) * dfdt
+        return K.at[i].set(_solve(fac, rhs, pat, unroll=pat.nb <= UNROLL)), F
 
-    K, Fs = jax.lax.scan(body, jnp.zeros((s, x.shape[0])), jnp.arange(s + 1))
-    return x + jnp.asarray(m) @ K, jnp.asarray(e) @ K, Fs[s]
+    K, Fs = jax.lax.scan(body, jnp.zeros((s + 1, x.shape[0])), jnp.arange(s + 1))
+    return x + jnp.asarray(m) @ K[:s], jnp.asarray(e) @ K[:s], Fs[s]
