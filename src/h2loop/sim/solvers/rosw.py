@@ -5,15 +5,20 @@ with the block linear algebra of :mod:`h2loop.sim.block_rosenbrock`. Because its
 Jacobian, the solver keeps, as CVODE does:
 
 - ``W`` (the Jacobian at some earlier point, also under earlier inputs) for up to ``jacobian_age`` steps, and
-  recomputes it after a rejected step taken with an older one;
+  recomputes it after ``jacobian_rejects`` steps rejected in a row with an older one. A single rejection says
+  the step was too long more often than that ``W`` is stale: in the structure-1 closed loop (inputs changed
+  at every 1 s tick) recomputing after every rejection took 72 Jacobians in 300 ticks, after three in a row 10,
+  with the same number of steps (557) and rejections (106);
 - the factorisation of ``I/(hγ) − W`` while the step size stays within ``[h_f, 1.5 h_f]`` of the factored
   ``h_f`` (the step is then ``h_f``, slightly shorter than proposed);
 - the step size and, with the inputs held, the step past an interval's end (cubic Hermite dense output from
   ``x`` and ``f`` at both ends of the last step), as :class:`.ros3.ROS3` does.
 
 Step-size control: ``‖err‖ = rms(err / (atol + rtol max(|x|, |x_new|)))``, accept when ≤ 1, next
-``h ← h · clip(0.9 ‖err‖^(−1/3), 0.2, 6)``. The stages run as one loop (one trace of ``f``): five evaluations of
-``f`` per step (four stages and the end point, for the dense output) and four block solves.
+``h ← h · clip(0.9 ‖err‖^(−1/3), 0.2, 6)``. The stages run as one loop (one trace of ``f``): four evaluations of
+``f`` per step (stages 2-4 and the end point, which is the next step's first stage and the dense output's end
+slope; ``f`` at the start of an interval that does not continue the last one is evaluated once more) and four
+block solves.
 """
 
 from __future__ import annotations
@@ -48,6 +53,7 @@ class ROSWState(NamedTuple):
     W: tuple  # (Jacobian blocks, ∂f/∂t) at some earlier point
     w_ok: jax.Array
     w_age: jax.Array  # steps since W was computed
+    w_fails: jax.Array  # steps rejected in a row with this W
     fac: tuple  # factorisation of I/(h_f γ) − W
     h_fac: jax.Array  # its step size, 0 for none
     u: jax.Array
@@ -69,12 +75,15 @@ class ROS34PW2(AbstractSolver):
         Most steps within one interval before it reports :attr:`SolverStatus.STEP_LIMIT`.
     jacobian_age : int
         Most steps one Jacobian serves.
+    jacobian_rejects : int
+        Steps rejected in a row with an older Jacobian before it is recomputed (1: after every rejection).
     """
 
     rtol: float = 1e-6
     atol: float = 1e-10
     max_steps: int = 4096
     jacobian_age: int = 50
+    jacobian_rejects: int = 3
     name: ClassVar[str] = "ros34pw2"
 
     def init(self, plant, t0, x0, u, p):
@@ -82,8 +91,9 @@ class ROS34PW2(AbstractSolver):
         x0 = jnp.asarray(x0, float)
         z, no, zx = jnp.zeros(()), jnp.asarray(False), jnp.zeros_like(x0)
         blk = tuple(jnp.zeros((pat.nb, pat.m, pat.m)) for _ in range(3))
-        return ROSWState(z, x0, zx, z, x0, zx, jnp.asarray(jnp.inf), (blk, zx), no, jnp.asarray(0), blk, z,
-                         jnp.asarray(u, float), z, x0, no, jnp.asarray(0), jnp.asarray(0))
+        zi = jnp.asarray(0)
+        return ROSWState(z, x0, zx, z, x0, zx, jnp.asarray(jnp.inf), (blk, zx), no, zi, zi, blk, z,
+                         jnp.asarray(u, float), z, x0, no, zi, zi)
 
     def advance(self, plant, t0, dt, x, u, p, state):
         pat = block_pattern(plant, len(plant.states))
@@ -94,7 +104,9 @@ class ROS34PW2(AbstractSolver):
         s = state
         cont = s.started & (s.t_out == t0) & jnp.all(s.x_out == x) & jnp.all(s.u == u)
         pick = lambda a, b: jnp.where(cont, a, b)  # noqa: E731
-        c = s._replace(t=pick(s.t, t0), x=pick(s.x, x), t_prev=pick(s.t_prev, t0), x_prev=pick(s.x_prev, x),
+        # f at the start point: carried when the call continues the last one, else evaluated here
+        fx = jax.lax.cond(cont, lambda: s.fx, lambda: f(t0, x))
+        c = s._replace(t=pick(s.t, t0), x=pick(s.x, x), fx=fx, t_prev=pick(s.t_prev, t0), x_prev=pick(s.x_prev, x),
                        h=pick(s.h, jnp.minimum(s.h, dt)))
         c = (c, jnp.asarray(0))
 
@@ -120,7 +132,7 @@ class ROS34PW2(AbstractSolver):
         reuse = ~need & (c.h_fac > 0) & (hp >= c.h_fac) & (hp <= 1.5 * c.h_fac)
         hs = jnp.where(reuse, c.h_fac, hp)
         fac = jax.lax.cond(reuse, lambda: c.fac, lambda: _factor(W[0], hs * TAB.gamma, pat))
-        y1, err, f1 = _stages(f, pat, c.t, c.x, hs, fac, W[1])
+        y1, err, f1 = _stages(f, pat, c.t, c.x, c.fx, hs, fac, W[1])
         sc = self.atol + self.rtol * jnp.maximum(jnp.abs(c.x), jnp.abs(y1))
         en = jnp.sqrt(jnp.mean((err / sc) ** 2))
         en = jnp.where(jnp.isfinite(en) & jnp.all(jnp.isfinite(y1)), en, jnp.inf)
@@ -129,11 +141,13 @@ class ROS34PW2(AbstractSolver):
         g = jnp.where(ok, g, jnp.minimum(g, 1.0))
         h_next = jnp.where(ok & (hs < c.h), jnp.maximum(c.h, hs * g), hs * g)
         age = jnp.where(need, 0, c.w_age)
+        fails = jnp.where(ok, 0, jnp.where(need, 0, c.w_fails) + 1)
         keep = lambda new, old: jnp.where(ok, new, old)  # noqa: E731
         return c._replace(
             t=keep(c.t + hs, c.t), x=keep(y1, c.x), fx=keep(f1, c.fx), t_prev=keep(c.t, c.t_prev),
             x_prev=keep(c.x, c.x_prev), f_prev=keep(c.fx, c.f_prev), h=h_next, W=W,
-            w_ok=ok | (age == 0), w_age=age + ok, fac=fac, h_fac=hs, n_jac=c.n_jac + need)
+            w_ok=ok | (age == 0) | (fails < self.jacobian_rejects), w_age=age + ok, w_fails=fails, fac=fac, h_fac=hs,
+            n_jac=c.n_jac + need)
 
 
 def _lin(f, t, x, pat):
@@ -141,22 +155,24 @@ def _lin(f, t, x, pat):
     return blocks, dfdt
 
 
-def _stages(f, pat, t, x, h, fac, dfdt):
+def _stages(f, pat, t, x, fx, h, fac, dfdt):
     """The four stages and ``f`` at the new point, as one loop: ``(x_new, err, f(t + h, x_new))``.
 
-    The fifth iteration also solves (its result is dropped): one more solve is cheaper than a ``lax.cond`` around
-    every stage's solve (the reformer's open loop 16.6 → 12.8 ms CPU with the element-wise solve)."""
+    ``fx = f(t, x)`` (carried from the previous step) is the first stage's right-hand side; iteration ``j``
+    solves for ``K_j`` and evaluates ``f`` where stage ``j + 1`` needs it, the last one at ``x_new`` (``a`` of
+    the row after the last stage is ``m``): four evaluations and four solves per step, no branch in the loop."""
     A, C, m, e, alpha, gammas = TAB.dense()
     s = TAB.stages
-    A5 = jnp.asarray(np.vstack([A, m]))  # iteration s evaluates f at x_new = x + Σ m_j K_j
-    C5 = jnp.asarray(np.vstack([C, np.zeros(s)]))
-    al5 = jnp.asarray(np.append(alpha, 1.0))
-    g5 = jnp.asarray(np.append(gammas, 0.0))
+    A1 = jnp.asarray(np.vstack([A[1:], m]))  # the point of the next stage, then x_new = x + Σ m_j K_j
+    al1 = jnp.asarray(np.append(alpha[1:], 1.0))
+    C = jnp.asarray(C)
+    g = jnp.asarray(gammas)
 
-    def body(K, i):  # K has a spare last row, written by the end-point iteration: no branch in the loop
-        F = f(t + al5[i] * h, x + A5[i] @ K[:s])
-        rhs = F + (C5[i] @ K[:s]) / h + (h * g5[i]) * dfdt
-        return K.at[i].set(_solve(fac, rhs, pat, unroll=pat.nb <= UNROLL)), F
+    def body(c, j):
+        K, F = c
+        rhs = F + (C[j] @ K) / h + (h * g[j]) * dfdt
+        K = K.at[j].set(_solve(fac, rhs, pat, unroll=pat.nb <= UNROLL))
+        return (K, f(t + al1[j] * h, x + A1[j] @ K)), None
 
-    K, Fs = jax.lax.scan(body, jnp.zeros((s + 1, x.shape[0])), jnp.arange(s + 1))
-    return x + jnp.asarray(m) @ K[:s], jnp.asarray(e) @ K[:s], Fs[s]
+    (K, f1), _ = jax.lax.scan(body, (jnp.zeros((s, x.shape[0])), fx), jnp.arange(s))
+    return x + jnp.asarray(m) @ K, jnp.asarray(e) @ K, f1
