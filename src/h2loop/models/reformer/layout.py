@@ -13,7 +13,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
-__all__ = ["LAYOUTS", "tracked", "pack", "unpack", "block_structure", "state_names"]
+__all__ = ["LAYOUTS", "tracked", "pack", "unpack", "outlet", "block_structure", "state_names"]
 
 LAYOUTS = ("285", "360")
 
@@ -74,6 +74,23 @@ def unpack(x, layout: str, N: int):
             blocks.append(part[:, j : j + b - a] if kept else _untracked(out, s, a, b, N, x.dtype))
         out.append(jnp.concatenate(blocks, axis=1))
     return jnp.stack(out)
+
+
+def outlet_index(layout: str, N: int) -> tuple[int, ...]:
+    """Indices into the state vector of the outlet node's eight variables (S3 node N; in layout 285 EtOH and AcH
+    at their S2-exit values, the passthrough)."""
+    off = offsets(layout, N)
+    tr = tracked(layout)
+    s3, s2 = off[3 * N - 1], off[2 * N - 1]
+    return tuple(int(s3 + tr[2].index(i)) if i in tr[2] else int(s2 + tr[1].index(i)) for i in range(8))
+
+
+def outlet(x, layout: str, N: int):
+    """The outlet node's eight variables (the last row of :func:`unpack`'s S3 array) by static slices of ``x``,
+    without unpacking the other nodes (the plant's outputs are read at every tick)."""
+    runs = _runs(outlet_index(layout, N))
+    parts = [x[a:b] for a, b in runs]
+    return parts[0] if len(parts) == 1 else jnp.concatenate(parts)
 
 
 def _untracked(done, s, a, b, N, dtype):

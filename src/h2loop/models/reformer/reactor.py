@@ -135,8 +135,7 @@ class ReformerPlant(AbstractPlant):
         return lay.pack(self.stage_derivatives(X, u, p), self.layout)
 
     def g(self, t, x, u, p):
-        X = lay.unpack(x, self.layout, self.nodes)
-        o = X[2, -1]
+        o = lay.outlet(x, self.layout, self.nodes)
         return jnp.stack([o[3], o[4], o[5], o[6], o[2], o[0], o[1], o[7], o[3] / u[0]])
 
     def initial_state(self, p):
