@@ -56,6 +56,16 @@ def test_layouts_have_285_and_360_states(plant):
     assert plant.states[75 + 120].label == "F_H2O S3 node 1 [mol/s]"  # offset 15·5 + 15·8
 
 
+@pytest.mark.parametrize("layout", lay.LAYOUTS)
+@pytest.mark.parametrize("nodes", [2, 15])
+def test_outlet_slices_equal_the_unpacked_outlet_node(layout, nodes):
+    """Oracle: the full unpacking (spec §7): the outputs' static slices are the last S3 row of ``unpack``,
+    passthrough included, for distinct values in every state."""
+    n = sum(lay.block_structure(layout, nodes)[0])
+    x = jnp.arange(n, dtype=float) + 0.5
+    np.testing.assert_array_equal(lay.outlet(x, layout, nodes), lay.unpack(x, layout, nodes)[2, -1])
+
+
 def test_layouts_give_the_same_derivatives(plant):
     """Oracle: layout equivalence (spec §7): the 285 derivatives are a subset of the 360 ones."""
     p = plant.params
