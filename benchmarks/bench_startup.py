@@ -2,8 +2,9 @@
 
 Workload: ``h2loop run scenarios/first_order_pi.toml --out DIR`` (a 40 s PI loop, 401 logged samples; the four
 result files written), timed as a subprocess from launch to exit. Baseline, in the same run:
-``python -c "import jax; jax.jit(lambda x: x + 1)(1.0)"``, the least any JAX program pays. Both with the
-persistent compilation cache warm (one untimed run of each first, same cache folder), alternated so that the
+``python -c "import jax; jax.jit(lambda x: x + 1)(1.0)"``, the least any JAX program pays, in the environment
+as it is (no compilation cache configured). h2loop with its persistent compilation cache warm (one untimed run of
+each first), alternated so that the
 machine's load hits both alike; the median of ``repeat`` runs each, and the load average beside them. Each
 run's CPU time (user + system, from the child's resource usage) is recorded beside its wall time: on a shared
 machine the CPU-time ratio is the steadier figure.
@@ -45,18 +46,18 @@ def _time(cmd, env) -> tuple[float, float]:
 
 def main(repeat: int = 5):
     with tempfile.TemporaryDirectory(prefix="h2loop-bench-startup-") as tmp:
-        env = dict(os.environ, H2LOOP_CACHE_DIR=str(Path(tmp) / "cache"),
-                   JAX_COMPILATION_CACHE_DIR=str(Path(tmp) / "cache"))
+        env = dict(os.environ, H2LOOP_CACHE_DIR=str(Path(tmp) / "cache"))
         src = str(ROOT / "src")
         env["PYTHONPATH"] = src + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+        bare_env = {k: v for k, v in os.environ.items() if k != "JAX_COMPILATION_CACHE_DIR"}
         run = [sys.executable, "-m", "h2loop.cli.main", "run", "scenarios/first_order_pi.toml", "--out",
                str(Path(tmp) / "out")]
         bare = [sys.executable, "-c", BASELINE]
-        _time(run, env), _time(bare, env)  # warm the compilation cache and the file system
+        _time(run, env), _time(bare, bare_env)  # warm the compilation cache and the file system
         load0 = os.getloadavg()[0]
         t_run, t_bare = [], []
         for _ in range(repeat):
-            t_bare.append(_time(bare, env))
+            t_bare.append(_time(bare, bare_env))
             t_run.append(_time(run, env))
         load1 = os.getloadavg()[0]
     (m_run, c_run), (m_bare, c_bare) = ([statistics.median(x) for x in zip(*t, strict=True)]

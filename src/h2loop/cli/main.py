@@ -114,6 +114,8 @@ def _add_demo(sub):
                        "reproduce NAME` runs those in full).")
     d.add_argument("--out", default="results", help="output folder (default: results)")
     _quick(d, "reduced runs of every study")
+    d.add_argument("--jobs", type=int, metavar="N", help="studies run side by side in N worker processes "
+                   "(default: one per core; 1 runs them one after another in this process)")
     d.set_defaults(func=_cmd_demo)
 
 
@@ -144,8 +146,36 @@ def _usage(parser):
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``h2loop`` command; returns the exit status."""
-    argv = list(sys.argv[1:] if argv is None else argv)
+    """Entry point of the ``h2loop`` command; returns the exit status.
+
+    Without ``argv`` (the ``h2loop`` command itself, its arguments from ``sys.argv``) the process ends here
+    once the command is done (:func:`_exit`); with ``argv`` (a call from Python) it returns.
+    """
+    if argv is None:
+        _exit(_main(sys.argv[1:]))
+    return _main(list(argv))
+
+
+def _exit(status: int) -> None:
+    """End the process with ``status`` without tearing the interpreter down, when nothing else runs in it.
+
+    Freeing every module and object of a process that has imported JAX costs about 0.3 s of CPU, a fifth of a
+    small ``h2loop run``; the command has closed its files by now, so only the standard streams are flushed.
+    With another thread or a child process still alive the ordinary exit runs (it waits for them).
+    """
+    import os
+    import threading
+
+    alive = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
+    mp = sys.modules.get("multiprocessing")  # not imported: no child process of it
+    if alive or (mp is not None and mp.active_children()):
+        sys.exit(status)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
+def _main(argv: list) -> int:
     if len(argv) >= 2 and argv[0] == "sweep" and argv[1] in ("summary", "plot"):
         parser = _sweep_tool_parser(argv[1])
         argv = argv[2:]
@@ -185,18 +215,18 @@ def _cmd_run(args):
     from ..io import load_scenario, parse_overrides
     from ..io.outdir import check_out_dir
     from ..run import RUN_FILES, run_spec, write_run
-    from .console import console
 
     spec = load_scenario(args.scenario, parse_overrides(args.overrides))
     check_out_dir(args.out, RUN_FILES)  # before simulating: a bad --out costs nothing
     _enable_cache()
-    with console.status(f"simulating {Path(args.scenario).name} ..."):
-        system, traj, summary = run_spec(spec)
+    # plain lines, no rich console: importing rich would cost a small run a tenth of a second
+    print(f"simulating {Path(args.scenario).name} ...", flush=True)
+    system, traj, summary = run_spec(spec)
     paths = write_run(args.out, system, traj, summary)
-    console.print(f"[bold]{spec.params.name}[/]: {spec.scenario.duration:g} s simulated in "
-                  f"{summary['wall time [s]']:.2f} s ({summary['solver']})")
+    print(f"{spec.params.name}: {spec.scenario.duration:g} s simulated in {summary['wall time [s]']:.2f} s "
+          f"({summary['solver']})")
     for name, path in paths.items():
-        console.print(f"  {name:20s} {path}")
+        print(f"  {name:20s} {path}")
     return 0
 
 
@@ -345,22 +375,27 @@ def _safe(name):
     return "".join(ch if ch.isalnum() else "_" for ch in name)
 
 
-def _cmd_reproduce(args, study=None, quick=None):
-    """``h2loop reproduce STUDY``, ``h2loop study STUDY`` and (every study, ``quick`` per study) ``h2loop demo``."""
+def _cmd_reproduce(args, study=None, quick=None, jobs=1):
+    """``h2loop reproduce STUDY``, ``h2loop study STUDY`` and (every study, ``quick`` per study, ``jobs`` worker
+    processes) ``h2loop demo``."""
     from ..io.outdir import check_out_dir
     from .reproduce import reproduce
 
     check_out_dir(args.out)
-    _enable_cache()
-    reproduce(study or args.study, args.out, quick=args.quick if quick is None else quick)
+    if jobs == 1:
+        _enable_cache()  # the workers enable it in their own processes
+    reproduce(study or args.study, args.out, quick=args.quick if quick is None else quick, jobs=jobs)
     return 0
 
 
 def _cmd_demo(args):
-    from .reproduce import demo_modes
+    from ..core.errors import ParameterError
+    from .reproduce import default_jobs, demo_modes
 
-    return _cmd_reproduce(args, "all", quick=demo_modes(args.quick))
+    if args.jobs is not None and args.jobs < 1:
+        raise ParameterError("--jobs", args.jobs, "a whole number >= 1 (worker processes)")
+    return _cmd_reproduce(args, "all", quick=demo_modes(args.quick), jobs=args.jobs or default_jobs())
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()

@@ -16,7 +16,7 @@ from pathlib import Path
 from rich.live import Live
 from rich.text import Text
 
-__all__ = ["StudyProgress", "Estimates", "timings_file"]
+__all__ = ["StudyProgress", "Estimates", "timings_file", "clock"]
 
 TYPICAL_S = {("hung2020", False): 60.0, ("maghfiroh2020", False): 60.0, ("garcia2012", False): 240.0,
              ("hybrid_bicycle", False): 900.0, ("hung2020", True): 20.0, ("maghfiroh2020", True): 25.0,
@@ -67,7 +67,8 @@ class Estimates:
             pass
 
 
-def _clock(seconds: float) -> str:
+def clock(seconds: float) -> str:
+    """``seconds`` as ``"42 s"`` or ``"m:ss"``."""
     s = int(round(max(seconds, 0.0)))
     return f"{s // 60}:{s % 60:02d}" if s >= 60 else f"{s} s"
 
@@ -127,7 +128,7 @@ class StudyProgress:
         """The line, times first (a narrow terminal cuts the step's name, not the clock)."""
         now = time.perf_counter()
         k = self.names.index(self.study) + 1 if self.study in self.names else 0
-        return Text.assemble((f"{_clock(now - self.t_all)} elapsed", "green"), "  ",
-                             (f"≈ {_clock(self.remaining(now))} left", "yellow"), "  ",
+        return Text.assemble((f"{clock(now - self.t_all)} elapsed", "green"), "  ",
+                             (f"≈ {clock(self.remaining(now))} left", "yellow"), "  ",
                              (f"[{k}/{len(self.names)}] {self.study}", "bold"),
-                             f" {_clock(now - self.t_study)}: {self.step}", no_wrap=True, overflow="ellipsis")
+                             f" {clock(now - self.t_study)}: {self.step}", no_wrap=True, overflow="ellipsis")
