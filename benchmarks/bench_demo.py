@@ -1,7 +1,8 @@
 """The main job: ``h2loop demo`` (the seed studies in full, h2loop's own studies in their reduced form:
 ``h2loop.cli.reproduce.demo_modes``) with an empty compilation cache, as a user's first run.
 
-Workload: ``h2loop demo --out DIR`` as a subprocess with ``H2LOOP_CACHE_DIR`` pointing at a fresh, empty
+Workload: ``h2loop demo --out DIR`` (its studies side by side in one worker process per core, the default
+``--jobs``) as a subprocess with ``H2LOOP_CACHE_DIR`` pointing at a fresh, empty
 folder (every loop compiled in this run), then the same command again with that cache now warm (the second
 run of a user; compile time mostly replaced by cache loads): the difference is what compilation costs. Each
 run's CPU time (user + system of the child) is recorded beside its wall time, and each study's wall time comes
@@ -55,6 +56,7 @@ def _env(cache: Path) -> dict:
 
 
 def main():
+    from h2loop.cli.reproduce import default_jobs
     from h2loop.studies import STUDIES
 
     recs = []
@@ -62,7 +64,8 @@ def main():
         env = _env(Path(tmp) / "cache" / "jax")
         for label in ("empty compile cache", "warm compile cache (baseline: no compilation)"):
             wall, cpu, studies, load = _h2loop(["demo", "--out", str(Path(tmp) / "out")], env)
-            recs.append(record("h2loop demo (all studies)", label, wall, cpu_s=cpu, load=load, studies_s=studies))
+            recs.append(record("h2loop demo (all studies)", label, wall, cpu_s=cpu, load=load, studies_s=studies,
+                               jobs=default_jobs()))
         if os.environ.get("H2LOOP_BENCH_DEMO_STUDIES") == "1":
             for name in STUDIES:
                 wall, cpu, _, load = _h2loop(["reproduce", name, "--out", str(Path(tmp) / name)],
@@ -70,7 +73,8 @@ def main():
                 recs.append(record(f"h2loop reproduce {name}", "empty compile cache", wall, cpu_s=cpu, load=load))
     print_table(recs)
     cold, warm = recs[:2]
-    print(f"h2loop demo: {cold['wall_s']:.0f} s wall, {cold['cpu_s']:.0f} s CPU with an empty cache (load "
+    print(f"h2loop demo ({cold['jobs']} worker processes): {cold['wall_s']:.0f} s wall, {cold['cpu_s']:.0f} s CPU "
+          f"with an empty cache (load "
           f"{cold['load']}); {warm['wall_s']:.0f} s wall, {warm['cpu_s']:.0f} s CPU warm (load {warm['load']}); "
           f"per study (empty cache, wall): {cold['studies_s']}")
     for r in recs[2:]:

@@ -20,8 +20,8 @@ __all__ = ["StudyProgress", "Estimates", "timings_file", "clock"]
 
 TYPICAL_S = {("hung2020", False): 60.0, ("maghfiroh2020", False): 60.0, ("garcia2012", False): 240.0,
              ("hybrid_bicycle", False): 900.0, ("hung2020", True): 20.0, ("maghfiroh2020", True): 25.0,
-             ("garcia2012", True): 45.0, ("hybrid_bicycle", True): 10.0,
-             ("ethanol_bicycle", False): 3600.0, ("ethanol_bicycle", True): 60.0}
+             ("garcia2012", True): 45.0, ("hybrid_bicycle", True): 45.0,
+             ("ethanol_bicycle", False): 3600.0, ("ethanol_bicycle", True): 40.0}
 """Wall time of each study [s] on a busy 2-core machine with a warm compilation cache, used without history."""
 
 

@@ -39,12 +39,26 @@ def _controllers(controller) -> tuple:
 def _as_array(a):
     # numpy for plain numbers (jnp.asarray costs a dispatch per leaf); JAX arrays and tracers stay JAX
     if isinstance(a, jax.Array):
+        a = _strong_leaf(a)
         return a if a.dtype == jnp.result_type(float) or a.dtype == bool else jnp.asarray(a, dtype=float)
     return np.asarray(a) if isinstance(a, (bool, np.bool_)) else np.asarray(a, dtype=float)
 
 
 def _as_arrays(tree):
     return jax.tree_util.tree_map(_as_array, tree)
+
+
+def _strong_leaf(a):
+    if isinstance(a, jax.Array) and getattr(a, "weak_type", False):
+        return jnp.asarray(a, dtype=a.dtype)
+    return a
+
+
+def _strong(tree):
+    """``tree`` with its weakly typed JAX arrays (``jnp.asarray`` of a Python number) made strong. A weak and a
+    strong f64 leaf trace to different programs: a study that builds the same loop's parameters or signals both
+    ways would otherwise compile that loop twice."""
+    return jax.tree_util.tree_map(_strong_leaf, tree)
 
 
 @eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
@@ -140,14 +154,14 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
     if scenario is None:
         raise H2loopError("simulate() needs a scenario")
     ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
+    signals, ctrls = _strong(dict(scenario.signals)), _strong(ctrls)
     t0 = time.perf_counter()
     if segment is None:
-        rows, status, fail = _run_single(plant, ctrls, dict(scenario.signals), pp, cps, plan)
+        rows, status, fail = _run_single(_strong(plant), ctrls, signals, pp, cps, plan)
         rows = np.asarray(rows)
         status, fail = int(status), int(fail)
     else:
-        rows, status, fail = run_segments(plant, ctrls, dict(scenario.signals), pp, cps, plan,
-                                          check_segment(segment, plan))
+        rows, status, fail = run_segments(_strong(plant), ctrls, signals, pp, cps, plan, check_segment(segment, plan))
     wall = time.perf_counter() - t0
     if status:
         when = f" at t = {fail * plan.tick:g} s" if fail >= 0 else ""
@@ -199,7 +213,8 @@ def batch(plant, controller=None, scenario: Scenario | None = None, *, plant_par
         raise H2loopError(f"batched parameters need one common leading axis; found lengths {sorted(sizes)}")
     t0 = time.perf_counter()
     plan = dataclasses.replace(plan, batched=True)
-    rows, status, fail = _run_batch(plant, ctrls, dict(scenario.signals), pp, cps, plan, axes)
+    rows, status, fail = _run_batch(_strong(plant), _strong(ctrls), _strong(dict(scenario.signals)), pp, cps, plan,
+                                    axes)
     rows = np.asarray(rows)
     wall = time.perf_counter() - t0
     cols = {name: rows[:, :, i] for i, name in enumerate(plan.columns)}
