@@ -33,7 +33,9 @@ import jax.numpy as jnp
 import numpy as np
 
 import h2loop  # noqa: F401  (float64)
-from h2loop.fitting.problem import dense_jvp
+from h2loop.core.compiler import ENGINE_COMPILER_OPTIONS
+from h2loop.fitting.gradient import Gradient, dense_jvp
+from h2loop.fitting.problem import make_problem
 from h2loop.io.scenario_file import load_scenario
 from h2loop.run import prepare
 from h2loop.sim.engine import run
@@ -62,60 +64,50 @@ def timed_cpu(fn, repeat=3):
     return timed(fn, repeat, clock=time.process_time)
 
 
-def gradients(reverse=True):
-    """Forward run vs forward-mode and reverse-mode gradients of the 120 s run's cost."""
+def _problem(gradient, ref):
+    """The fit's problem of the 120 s run: its speed matched to ``ref`` at every logged sample, so that the
+    cost ``sum(r**2)`` is ``sum((v - ref)**2)``."""
+    system, scen = prepare(load_scenario(ROOT / "scenarios/hung2020_flat.toml", {"simulation.duration": 120.0}))
+    data = {"time [s]": np.arange(ref.size) * 0.01, "speed [m/s]": np.asarray(ref)}
+    free = {KEYS[0]: (0.5, 0.1, 2.0), KEYS[1]: (0.006, 0.001, 0.05)}
+    return make_problem(system, scen, free, {"speed [m/s]": 1.0}, data, gradient=gradient)
+
+
+def gradients(reverse=True, rounds=3):
+    """Forward runs vs forward-mode and reverse-mode gradients of the 120 s run's cost, timed in alternation."""
     theta = jnp.asarray([0.5, 0.006])
-    fwd = jax.jit(_loop(120.0, batched=False))
-    ref = fwd(jnp.asarray([0.45, 0.0075]))
+    ref = jax.jit(_loop(120.0, batched=False))(jnp.asarray([0.45, 0.0075]))
+    fwd = _problem(Gradient("forward"), ref)
 
-    def cost_of(batched):
-        speed = _loop(120.0, batched=batched)
-        return lambda th: jnp.sum((speed(th) - ref) ** 2)
+    def grad_of(prob, mode=None):
+        res = prob.residuals if mode is None else dense_jvp(prob.residuals, mode)
+        return jax.jit(jax.grad(lambda th: jnp.sum(res(th) ** 2)))
 
-    def block(f):
-        return lambda: jax.block_until_ready(f(theta))
-
-    cost_b, cost_p = cost_of(True), cost_of(False)
-    runs = {"forward run": lambda: jax.jit(_loop(120.0, batched=False)),
-            "gradient, forward mode": lambda: jax.jit(jax.grad(lambda th: dense_jvp(cost_b)(th))),
-            "gradient, forward, packed": lambda: jax.jit(jax.grad(lambda th: dense_jvp(cost_p)(th)))}
+    runs = {"forward run": jax.jit(_loop(120.0, batched=False)),
+            "forward run, engine options": jax.jit(_loop(120.0, batched=False),
+                                                   compiler_options=ENGINE_COMPILER_OPTIONS),
+            "gradient, forward, lanes": grad_of(fwd, "lanes"),
+            "gradient, forward, jacfwd": grad_of(fwd, "fwd")}
     if reverse:
-        runs["gradient, reverse mode"] = lambda: jax.jit(jax.grad(cost_b))
-        runs["gradient, reverse, checkpointed"] = lambda: _checkpointed(lambda: jax.jit(jax.grad(cost_b)))
-    recs, base = [], None
-    grads = {}
-    for name, make in runs.items():
-        first, best, out = timed_cpu(block(make()))
-        base = best if base is None else base
-        if name != "forward run":
-            grads[name] = np.asarray(out)
-        recs.append(record("bicycle 120 s: d cost / d (CdA, Cr)", name, best, first - best, cpu=True,
-                           ratio_to_forward=best / base))
-    ref_grad = grads.pop("gradient, forward mode")
-    for name, g in grads.items():
-        print(f"{name} agrees with forward mode to {np.max(np.abs(g - ref_grad) / np.abs(ref_grad)):.1e} (relative)")
-    return recs
-
-
-def _checkpointed(make):
-    """``make()`` traced with the engine's scan wrapping each tick in ``jax.checkpoint`` (and called through)."""
-    from h2loop.sim import engine
-
-    plain = engine._scan
-
-    def scan(tick_fn, carry, plan):
-        return plain(jax.checkpoint(tick_fn), carry, plan)
-
-    f = make()
-
-    def call(th):
-        engine._scan = scan
-        try:
-            return f(th)
-        finally:
-            engine._scan = plain
-
-    return call
+        runs["gradient, reverse, checkpointed"] = grad_of(_problem(Gradient("reverse", checkpoint=True), ref))
+        runs["gradient, reverse"] = grad_of(_problem(Gradient("reverse", checkpoint=False), ref))
+    first, best, out = {}, {}, {}
+    for name, f in runs.items():
+        t0 = time.process_time()
+        out[name] = np.asarray(jax.block_until_ready(f(theta)))
+        first[name] = time.process_time() - t0
+    for _ in range(rounds):  # in alternation: the machine's load moves all of them alike
+        for name, f in runs.items():
+            t0 = time.process_time()
+            jax.block_until_ready(f(theta))
+            best[name] = min(best.get(name, np.inf), time.process_time() - t0)
+    base = min(best["forward run"], best["forward run, engine options"])
+    ref_grad = out["gradient, forward, lanes"]
+    for name in [n for n in runs if n.startswith("gradient") and n != "gradient, forward, lanes"]:
+        err = np.max(np.abs(out[name] - ref_grad) / np.abs(ref_grad))
+        print(f"{name} agrees with the fit's forward mode to {err:.1e} (relative)")
+    return [record("bicycle 120 s: d cost / d (CdA, Cr)", name, best[name], first[name] - best[name], cpu=True,
+                   ratio_to_forward=best[name] / base) for name in runs]
 
 
 def processes():

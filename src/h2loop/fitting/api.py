@@ -11,6 +11,7 @@ import numpy as np
 from ..io.table_signal import read_table
 from ..run import prepare
 from .cases import Case
+from .gradient import Gradient
 from .problem import make_cases_problem, make_problem
 from .result import FitResult
 from .solve import solve
@@ -84,7 +85,8 @@ def fit(fit_file, out=None, *, overrides: dict | None = None) -> FitResult:
     data = read_table(spec.data_path, ["time [s]", *spec.match]) if spec.data_path is not None else None
     o = spec.options
     result = fit_cases(build_cases(spec), spec.free, spec.targets, data=data, match=spec.match, main=spec.main,
-                       starts=o.starts, seed=o.seed, max_steps=o.max_steps, rtol=o.rtol, atol=o.atol)
+                       starts=o.starts, seed=o.seed, max_steps=o.max_steps, rtol=o.rtol, atol=o.atol,
+                       gradient=o.as_gradient())
     if out is not None:
         from .output import write_fit
 
@@ -149,15 +151,15 @@ def fit_system(system, scenario, data: dict | None, free: dict, match: dict, *, 
         weight)`` with statistic ``"final"``, ``"mean"``, ``"max"`` or ``"min"`` of the logged column.
     **options
         ``starts``, ``seed`` (multistart count and seed of the Latin hypercube), ``max_steps``, ``rtol``,
-        ``atol`` (the optimiser's step limit and tolerances): see :func:`fit_cases`.
+        ``atol`` (the optimiser's step limit and tolerances), ``gradient``: see :func:`fit_cases`.
     """
-    problem = make_problem(system, scenario, free, match, data, targets)
+    problem = make_problem(system, scenario, free, match, data, targets, options.pop("gradient", None))
     return _solve(problem, **options)
 
 
 def fit_cases(cases: dict, free: dict, targets: dict, *, data: dict | None = None, match: dict | None = None,
               main: str | None = None, starts: int = 1, seed: int = 0, max_steps: int = 200, rtol: float = 1e-8,
-              atol: float = 1e-10) -> FitResult:
+              atol: float = 1e-10, gradient: Gradient | None = None) -> FitResult:
     """Fit ``free`` parameters shared by several scenarios to scalar targets on each (and data on one).
 
     Parameters
@@ -173,8 +175,11 @@ def fit_cases(cases: dict, free: dict, targets: dict, *, data: dict | None = Non
         Measured columns matched against case ``main`` (optional).
     starts, seed, max_steps, rtol, atol
         Multistart count and seed of the Latin hypercube; the optimiser's step limit and tolerances.
+    gradient : Gradient, optional
+        Forward or reverse mode, checkpointed ticks, diffrax's adjoint (:mod:`h2loop.fitting.gradient`);
+        default: forward mode, reverse mode on diffrax's solvers.
     """
-    problem = make_cases_problem(cases, free, match, data, targets, main)
+    problem = make_cases_problem(cases, free, match, data, targets, main, gradient)
     return _solve(problem, starts=starts, seed=seed, max_steps=max_steps, rtol=rtol, atol=atol)
 
 

@@ -20,6 +20,7 @@ import numpy as np
 from ..core.errors import H2loopError, UnknownNameError
 from ..sim.engine import run
 from ..sim.plan import make_plan
+from .gradient import Gradient, configure
 
 __all__ = ["Case", "Group", "make_groups"]
 
@@ -84,8 +85,8 @@ def _outputs(plant, plan, rows, pp) -> dict:
     """The plant's outputs on the logged samples (``jax.numpy``: traced and differentiable)."""
     from ..core.composite import Composite
 
-    cols = plan.columns
-    t = rows[:, 0]
+    cols = plan.logged_columns
+    t = rows[:, cols.index("time [s]")]
     x = jnp.stack([rows[:, cols.index(v.label)] for v in plant.states])
     u = jnp.stack([rows[:, cols.index(v.label)] for v in plant.inputs]) if plant.inputs else \
         jnp.zeros((0,) + t.shape)
@@ -108,10 +109,12 @@ def _output_labels(plant, plan) -> tuple[str, ...]:
     return tuple(shapes)
 
 
-def make_groups(cases: dict, free: dict, needed: dict) -> tuple[Group, ...]:
+def make_groups(cases: dict, free: dict, needed: dict, gradient: Gradient) -> tuple[tuple[Group, ...], Gradient]:
     """Group ``cases`` (label → :class:`Case`) by shared system and scenario; check keys and columns.
 
-    ``needed`` maps each label to the columns the fit reads of it (``{label: [(column, where), ...]}``).
+    ``needed`` maps each label to the columns the fit reads of it (``{label: [(column, where), ...]}``). Each
+    group's plan logs only the columns its residuals read (and, for unlogged outputs, time, states and inputs)
+    and is set up for ``gradient`` (:func:`.gradient.configure`); returns the groups and ``gradient`` resolved.
     """
     groups: dict = {}
     for label, case in cases.items():
@@ -130,27 +133,41 @@ def make_groups(cases: dict, free: dict, needed: dict) -> tuple[Group, ...]:
                 raise UnknownNameError(f"number of the built system (scenarios.{label}.set)", key,
                                        system.binding.keys())
         groups.setdefault((id(system), id(case.scenario)), []).append(label)
+    plans = {key: make_plan(cases[labels[0]].system.plant, cases[labels[0]].system.controllers,
+                            cases[labels[0]].scenario) for key, labels in groups.items()}
+    gradient = gradient.resolved(plans.values())
     out = []
-    for labels in groups.values():
+    for key, labels in groups.items():
         first = cases[labels[0]]
-        # A lone case keeps the engine's packed invariants (its forward-mode gradient of a 120 s bicycle run:
-        # 5.5x the forward run against 7.0x on the batch plan, compilation 5.7 s against 12 s; bench_fit)
-        plan = dataclasses.replace(make_plan(first.system.plant, first.system.controllers, first.scenario),
-                                   batched=len(labels) > 1)
+        # A lone case keeps the engine's packed invariants (its forward-mode gradient of a 120 s bicycle run
+        # costs less than on the batch plan and compiles in half the time; bench_fit)
+        plan = dataclasses.replace(plans[key], batched=len(labels) > 1)
         wanted = list(dict.fromkeys(c for lab in labels for c, _ in needed.get(lab, ())))
-        outputs = None
-        logged = []
-        for c in wanted:
-            if c in plan.columns:
-                logged.append(plan.columns.index(c))
-                continue
-            outputs = _output_labels(first.system.plant, plan) if outputs is None else outputs
-            if c not in outputs:
-                where = next(w for lab in labels for cc, w in needed.get(lab, ()) if cc == c)
-                raise UnknownNameError(f"trajectory column ({where})", c, list(plan.columns[1:]) + list(outputs))
-            logged.append(None)
+        columns = _read_columns(first.system.plant, plan, wanted, labels, needed)
+        kept = tuple(sorted({i for i in columns if i is not None})) or (0,)
+        plan = configure(dataclasses.replace(plan, logged=kept), gradient, len(labels), len(free))
+        logged = tuple(None if i is None else plan.logged.index(i) for i in columns[:len(wanted)])
         n_rows = plan.n_ticks // plan.log_every + 1
         times = np.arange(n_rows) * plan.tick * plan.log_every
         out.append(Group(tuple(labels), first.system, first.scenario, plan,
-                         tuple(cases[lab].fixed for lab in labels), tuple(wanted), times, tuple(logged)))
-    return tuple(out)
+                         tuple(cases[lab].fixed for lab in labels), tuple(wanted), times, logged))
+    return tuple(out), gradient
+
+
+def _read_columns(plant, plan, wanted, labels, needed) -> list:
+    """The index among ``plan.columns`` of each wanted column (None: an output computed from the logged
+    samples), then the columns those outputs read (time, states, inputs)."""
+    outputs = None
+    index = []
+    for c in wanted:
+        if c in plan.columns:
+            index.append(plan.columns.index(c))
+            continue
+        outputs = _output_labels(plant, plan) if outputs is None else outputs
+        if c not in outputs:
+            where = next(w for lab in labels for cc, w in needed.get(lab, ()) if cc == c)
+            raise UnknownNameError(f"trajectory column ({where})", c, list(plan.columns[1:]) + list(outputs))
+        index.append(None)
+    if None in index:
+        index += [0] + [plan.columns.index(v.label) for v in (*plant.states, *plant.inputs)]
+    return index

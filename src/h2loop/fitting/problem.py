@@ -14,24 +14,17 @@ from __future__ import annotations
 
 import dataclasses
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 from ..core.errors import H2loopError, ParameterError
 from .cases import Case, make_groups
+from .gradient import JACOBIAN_LIMIT, NONFINITE_RESIDUAL, Gradient, dense_jvp
 from .targets import STATISTICS, as_target, reduce, window_index
 from .transform import Transform
 
 __all__ = ["Problem", "make_problem", "make_cases_problem", "NONFINITE_RESIDUAL", "JACOBIAN_LIMIT", "STATISTICS",
            "MAIN", "dense_jvp"]
-
-NONFINITE_RESIDUAL = 1e8
-"""Residual given where the simulation is not finite (a failed design): the optimiser rejects such a step."""
-
-JACOBIAN_LIMIT = 1e8
-"""Largest entry of the Jacobian of the residuals in the internal variables the fit accepts: beyond it a change
-of 1e-8 in one internal variable (about 1e-8 relative in its parameter) would move a residual by one unit."""
 
 MAIN = "scenario"
 """Label of a single-scenario fit's scenario (the one its data are matched against)."""
@@ -53,6 +46,7 @@ class Problem:
     _index: np.ndarray
     _frac: np.ndarray
     _tindex: tuple  # per target: (window index of its statistic, of its reference) (None: no window)
+    gradient: Gradient = Gradient("forward")  # how the residuals are differentiated (resolved, :mod:`.gradient`)
 
     @property
     def n_residuals(self) -> int:
@@ -116,54 +110,15 @@ class Problem:
 
     @property
     def jacobian_mode(self) -> str:
-        """``"rev"`` where a scenario runs on a diffrax solver (no forward mode through its adjoint), else
-        ``"fwd"`` (fewer parameters than residuals: one forward pass carries every direction)."""
-        adaptive = any("diffrax" in type(g.plan.solver).__module__ for g in self.groups)
-        return "rev" if adaptive else "fwd"
+        """:func:`dense_jvp`'s mode: ``"rev"`` in reverse mode; in forward mode ``"lanes"`` (a lane per
+        direction), ``"fwd"`` (the primal shared by all directions) where a scenario family runs as a batch."""
+        if self.gradient.method == "reverse":
+            return "rev"
+        return "fwd" if any(g.plan.batched for g in self.groups) else "lanes"
 
 
-def dense_jvp(fn, mode: str = "fwd"):
-    """``fn`` whose derivative is one pass for the whole Jacobian, kept as a dense matrix.
-
-    ``jax.linearize`` (what optimistix's ``jac="fwd"`` uses) of the plain simulation keeps every intermediate
-    value of every RK4 stage of every tick for its tangent pass, as reverse mode does, and repeats that pass for
-    each product with the Jacobian; here (``mode="fwd"``) the primal and all ``n`` tangent directions run
-    together in one simulation (``jax.jacfwd``) and only the ``m x n`` Jacobian is kept (measured on the 60 s
-    bicycle ride with two free parameters: 23.7 s -> 6.7 s of CPU for 28 iterations). ``mode="rev"`` takes it
-    in reverse mode (``jax.vjp``, one backward pass per residual, vmapped): the only way through diffrax's
-    adaptive solvers, whose ``RecursiveCheckpointAdjoint`` is a ``custom_vjp`` (no forward mode).
-
-    Where the Jacobian is not finite or exceeds :data:`JACOBIAN_LIMIT`, the residuals are given as
-    :data:`NONFINITE_RESIDUAL`: the optimiser rejects the step, as at a failed simulation. Such exploding
-    sensitivities are those of a loop that chatters (a limiter switching tick by tick): the exact derivative
-    of one path is then no guide to the cost.
-    """
-
-    def jacobian(z):
-        if mode == "rev":
-            r, vjp = jax.vjp(fn, z)
-            (J,) = jax.vmap(vjp)(jnp.eye(r.shape[0], dtype=r.dtype))
-            return J, r
-        return jax.jacfwd(lambda x: _twice(fn(x)), has_aux=True)(z)
-
-    @jax.custom_jvp
-    def f(z):
-        return fn(z)
-
-    @f.defjvp
-    def f_jvp(primals, tangents):
-        (z,), (dz,) = primals, tangents
-        J, r = jacobian(z)
-        bad = ~jnp.all(jnp.isfinite(J)) | (jnp.max(jnp.abs(J), initial=0.0) > JACOBIAN_LIMIT)
-        r = jnp.where(bad, NONFINITE_RESIDUAL, r)
-        J = jnp.where(bad, 0.0, J)
-        return r, J @ dz
-
-    return f
-
-
-def make_problem(system, scenario, free: dict, match: dict, data: dict | None, targets: dict | None = None
-                 ) -> Problem:
+def make_problem(system, scenario, free: dict, match: dict, data: dict | None, targets: dict | None = None,
+                 gradient: Gradient | None = None) -> Problem:
     """The problem of one scenario: check the free keys against the system's binding, the data against the run.
 
     Parameters
@@ -180,12 +135,16 @@ def make_problem(system, scenario, free: dict, match: dict, data: dict | None, t
         ``"time [s]"`` and every matched column as arrays of one length (None when nothing is matched).
     targets : dict, optional
         ``name -> Target`` (:mod:`.targets`) or ``(column, statistic, value, weight)``.
+    gradient : Gradient, optional
+        Forward or reverse mode, checkpoint, adjoint (:mod:`.gradient`; default: the faster for the solver).
     """
-    return make_cases_problem({MAIN: Case(system, scenario)}, free, match, data, targets, main=MAIN)
+    return make_cases_problem({MAIN: Case(system, scenario)}, free, match, data, targets, main=MAIN,
+                              gradient=gradient)
 
 
 def make_cases_problem(cases: dict, free: dict, match: dict | None = None, data: dict | None = None,
-                       targets: dict | None = None, main: str | None = None) -> Problem:
+                       targets: dict | None = None, main: str | None = None, gradient: Gradient | None = None
+                       ) -> Problem:
     """The problem of several scenarios (``label -> Case``); ``data`` are matched against case ``main``.
 
     A target's statistic names its scenario (``Stat.scenario``); with a single case it may leave it None.
@@ -201,7 +160,7 @@ def make_cases_problem(cases: dict, free: dict, match: dict | None = None, data:
         for s, where in ((t.stat, "column"), (t.relative_to, "relative_to.column")):
             if s is not None:
                 needed.setdefault(s.scenario, []).append((s.column, f"target.{name}.{where}"))
-    groups = make_groups(cases, free, needed)
+    groups, gradient = make_groups(cases, free, needed, gradient or Gradient())
     times = {lab: g.times for g in groups for lab in g.labels}
     tindex = tuple(tuple(None if s is None or s.window is None else
                          window_index(times[s.scenario], s.window, f"target.{name}" + where)
@@ -218,7 +177,7 @@ def make_cases_problem(cases: dict, free: dict, match: dict | None = None, data:
     tr = Transform([v[1] for v in free.values()], [v[2] for v in free.values()], start)
     measured = {c: np.asarray(data[c], dtype=float) for c in match}
     return Problem(groups, tuple(free), start, tr, main if match else None, t, measured, match, targets, index,
-                   frac, tindex)
+                   frac, tindex, gradient)
 
 
 def _placed(name, t, cases):
@@ -258,6 +217,3 @@ def _data_times(logged, scenario, data):
     index = np.clip(np.floor(pos).astype(int), 0, len(logged) - 2)
     return t, index, pos - index
 
-
-def _twice(r):
-    return r, r

@@ -32,6 +32,9 @@ Format::
     max_steps = 200                 # Levenberg-Marquardt iterations
     rtol = 1e-8                     # convergence tolerances (relative/absolute) of the optimiser
     atol = 1e-10
+    gradient = "forward"            # or "reverse" (h2loop.fitting.gradient); default forward, reverse on diffrax
+    checkpoint = true               # reverse mode: jax.checkpoint around each tick (default true)
+    adjoint = "recursive"           # reverse mode on tsit5/dopri5/kvaerno5: or "backsolve"
 
 Everything is validated before anything runs: an unknown key gets a close-match suggestion, a value out of
 range names the key, the value and the valid range.
@@ -50,6 +53,7 @@ from ..core.errors import ParameterError, ScenarioError, UnknownNameError
 from ..core.tomlfile import read_toml
 from ..io.scenario_file import ScenarioSpec, apply_overrides, flatten, scenario_from_dict
 from . import targets as tg
+from .gradient import Gradient
 from .problem import MAIN
 
 __all__ = ["FitSpec", "CaseSpec", "Free", "load_fit", "free_bounds", "MAX_STARTS"]
@@ -110,6 +114,13 @@ class Options(_Strict):
     max_steps: int = pydantic.Field(200, ge=1, le=100_000)
     rtol: float = pydantic.Field(1e-8, gt=0, le=1)
     atol: float = pydantic.Field(1e-10, gt=0, le=1)
+    gradient: Literal["forward", "reverse"] | None = None
+    checkpoint: bool | None = None
+    adjoint: Literal["recursive", "backsolve"] | None = None
+
+    def as_gradient(self) -> Gradient:
+        """The differentiation options (checked against each other)."""
+        return Gradient(self.gradient, self.checkpoint, self.adjoint)
 
 
 class _Head(_Strict):
@@ -199,6 +210,7 @@ def load_fit(path, overrides: dict | None = None) -> FitSpec:
     free = {key: free_bounds(base.params, key, f) for key, f in head.free.items()}
     match = {col: m.weight for col, m in head.match.items()}
     targets = {name: _target(t) for name, t in head.target.items()}
+    head.options.as_gradient()
     return FitSpec(str(path), text, base, data_path, free, match, targets, head.options, head.description, cases,
                    MAIN if head.scenario is not None else None, head.name)
 

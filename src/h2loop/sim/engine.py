@@ -22,6 +22,7 @@ from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from ..core import fastmath
 from ..core.solver import SolverStatus
@@ -100,6 +101,8 @@ def _updater(plant, controllers, signals, pp, cps, plan: Plan):
         _, out = measure(t, x, u)
         extra = [bus[key] for key in plan.extra_keys]
         row = jnp.concatenate([jnp.reshape(t, (1,)), x, u, out, jnp.asarray(extra, dtype=float).reshape(-1)])
+        if plan.logged is not None:
+            row = row[np.asarray(plan.logged, dtype=int)]
         return u, new_held, new_states, row
 
     return update
@@ -146,6 +149,8 @@ def _tick(plant, plan: Plan, solver, update, pp, check_rows: bool):
 
 def _solver(plan: Plan, signals):
     solver = plan.solver.batched() if plan.batched else plan.solver
+    if isinstance(solver, RK4) and solver.hoist and plan.lanes > 1:
+        solver = RK4(solver.step, pack=_pack_size(plan.lanes))
     if isinstance(solver, PlantTicks):  # the plant's own scheme samples the scenario's signals itself
         solver = solver.with_signals(signals)
     return solver
@@ -159,12 +164,14 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
     # on the logged rows after the loop (row k holds x_k) instead of inside every tick.
     check_rows = isinstance(solver, RK4) and plan.log_every == 1 and red is None
     tick_fn = _tick(plant, plan, solver, update, pp, check_rows)
+    if plan.checkpoint:
+        tick_fn = jax.checkpoint(tick_fn)
     carry = _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows)
     carry, rows = _scan(tick_fn, carry, plan)
     *_, last = update(jnp.asarray(plan.n_ticks), carry.x, carry.u, carry.held, carry.cstates)
     if check_rows:
         rows = jnp.concatenate([rows, last[None, :]], axis=0)
-        bad = ~jnp.all(jnp.isfinite(rows[1:, 1:1 + len(plant.states)]), axis=1)
+        bad = ~jnp.all(jnp.isfinite(rows[1:, _state_columns(plan, len(plant.states))]), axis=1)
         status = jnp.zeros((), jnp.int32)
         fail = jnp.where(jnp.any(bad), jnp.argmax(bad), -1).astype(jnp.int32)
     else:
@@ -181,6 +188,12 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
     return rows, status, fail, values
 
 
+def _state_columns(plan: Plan, n_states: int) -> np.ndarray:
+    """Positions of the plant's state columns among the logged ones."""
+    logged = range(len(plan.columns)) if plan.logged is None else plan.logged
+    return np.asarray([k for k, i in enumerate(logged) if 1 <= i <= n_states], dtype=int)
+
+
 def _scan(tick_fn, carry, plan: Plan, n0=0):
     """Run ``tick_fn`` over the ticks ``n0 … n0 + N−1``; return the carry and the logged rows (None when
     reducing)."""
@@ -193,17 +206,23 @@ def _scan(tick_fn, carry, plan: Plan, n0=0):
             return jax.lax.scan(tick_fn, carry, _shift(n0, b * B + jnp.arange(B)))
 
         carry, rows = jax.lax.scan(ticks, carry, jnp.arange(plan.n_ticks // B))
-        return carry, rows.reshape(plan.n_ticks, len(plan.columns))
+        return carry, rows.reshape(plan.n_ticks, plan.width)
 
     def block(carry, b):
         def inner(c, j):
             c2, row = tick_fn(c[0], _shift(n0, b * L + j))
             return (c2, jnp.where(j == 0, row, c[1])), None
 
-        (carry, row), _ = jax.lax.scan(inner, (carry, jnp.zeros(len(plan.columns))), jnp.arange(L))
+        (carry, row), _ = jax.lax.scan(inner, (carry, jnp.zeros(plan.width)), jnp.arange(L))
         return carry, row
 
     return jax.lax.scan(block, carry, jnp.arange(plan.n_ticks // L))
+
+
+def _pack_size(lanes: int) -> int:
+    """Numbers per packed vector of invariants (:mod:`.hoist`) for a tick traced in ``lanes`` lanes: 512 bytes
+    over all lanes, see :func:`_ticks_per_block` (0, one vector, beyond 8 lanes: the buffers exceed it anyway)."""
+    return 64 // lanes if lanes <= 8 else 0
 
 
 def _shift(n0, n):
@@ -218,9 +237,10 @@ def _ticks_per_block(plan: Plan) -> int:
     calling thread only when every buffer it touches is at most 512 bytes (or it has at most 8 kernels);
     otherwise it dispatches them to the thread pool, which costs more than the small kernels themselves. A
     tick that writes into the whole table of logged rows is such a body, so the ticks run in blocks of ``B``
-    whose rows (``B × n_cols`` numbers) stay under that size, and the blocks' small loop writes them.
+    whose rows (``B × n_cols`` numbers, each in ``plan.lanes`` lanes) stay under that size, and the blocks'
+    small loop writes them.
     """
-    cap = 512 // (8 * len(plan.columns))
+    cap = 512 // (8 * plan.width * plan.lanes)
     for b in range(min(cap, plan.n_ticks), 0, -1):
         if plan.n_ticks % b == 0:
             return b

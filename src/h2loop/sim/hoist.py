@@ -2,9 +2,10 @@
 
 Inside a loop a right-hand side is evaluated many times with the same parameters (and, within a tick, the same
 held inputs). :func:`split` traces ``fun`` once, evaluates every operation that depends only on ``inv`` in
-``pre`` and packs the values the rest needs into a single float vector ``c``; ``post(c, var)`` does the rest,
-reading its inputs from ``c`` by static slices. ``post(pre(inv), var) == fun(inv, var)`` exactly (the same
-operations on the same numbers, only in another place).
+``pre`` and packs the values the rest needs into a single float vector ``c`` (or a tuple of a few, see
+``chunk``); ``post(c, var)`` does the rest, reading its inputs from ``c`` by static slices.
+``post(pre(inv), var) == fun(inv, var)`` exactly (the same operations on the same numbers, only in another
+place).
 
 Performance note (XLA on CPU): XLA hoists loop invariants by itself, but leaves each hoisted value in its own
 buffer, and a loop-body kernel reading thirty such scalars costs the thunk executor several times more per
@@ -72,7 +73,7 @@ def _cse(jaxpr):
     return eqns, [sub(v) for v in jaxpr.outvars]
 
 
-def split(fun, inv, var):
+def split(fun, inv, var, chunk=None):
     """Split ``fun(inv, var)`` into ``(pre, post)`` with ``post(pre(inv), var) == fun(inv, var)``.
 
     Parameters
@@ -82,11 +83,14 @@ def split(fun, inv, var):
     inv, var : pytree
         Example arguments (values or tracers: only shapes and dtypes are used). ``inv`` holds what stays the
         same across the loop, ``var`` what changes.
+    chunk : int, optional
+        Most numbers per packed vector (a value larger than that gets a vector of its own); None: one vector.
 
     Returns
     -------
     pre : callable
-        ``pre(inv) -> c``, a 1-d float vector of every invariant value that the varying part reads.
+        ``pre(inv) -> c``, a 1-d float vector of every invariant value that the varying part reads (with
+        ``chunk``, a tuple of such vectors where one would hold more).
     post : callable
         ``post(c, var)``, the varying part.
     """
@@ -99,7 +103,7 @@ def split(fun, inv, var):
     inv_eqns, var_eqns, varying = _partition(jaxpr, n_inv)
     dtype = jnp.result_type(float)
     packed, direct = _read_by_varying(jaxpr, var_eqns, varying, consts, dtype)
-    layout = _layout(packed)
+    layout, groups = _layout(packed, chunk)
     direct_consts = [v for v in direct if v in consts]
     direct_other = [v for v in direct if v not in consts]
 
@@ -109,7 +113,9 @@ def split(fun, inv, var):
         values = _eval(inv_eqns, env, packed + direct_other) if inv_eqns else \
             [env[v] for v in packed + direct_other]
         flat = [jnp.ravel(jnp.asarray(a).astype(dtype)) for a in values[:len(packed)]]
-        c = jnp.concatenate(flat) if flat else jnp.zeros((0,), dtype)
+        vecs = tuple(jnp.concatenate([flat[i] for i in group]) if group else jnp.zeros((0,), dtype)
+                     for group in groups)
+        c = vecs[0] if len(vecs) == 1 else vecs
         return (c, *values[len(packed):]) if direct_other else c
 
     def post(c, var_):
@@ -117,10 +123,11 @@ def split(fun, inv, var):
             c, *others = c
         else:
             others = []
+        vecs = c if isinstance(c, tuple) else (c,)
         env = {v: consts[v] for v in direct_consts}
         env.update(zip(direct_other, others, strict=True))
-        for v, o, s in layout:
-            env[v] = jnp.reshape(c[o:o + s], v.aval.shape).astype(v.aval.dtype)
+        for v, k, o, s in layout:
+            env[v] = jnp.reshape(vecs[k][o:o + s], v.aval.shape).astype(v.aval.dtype)
         env.update(zip(jaxpr.invars[n_inv:], jax.tree_util.tree_leaves(var_), strict=True))
         wanted = [v for v in jaxpr.outvars if _is_var(v)]
         values = dict(zip(wanted, _eval(var_eqns, env, wanted), strict=True))
@@ -161,11 +168,16 @@ def _read_by_varying(jaxpr, var_eqns, varying, consts, dtype):
     return packed, direct
 
 
-def _layout(packed):
-    """``(variable, offset, size)`` of each packed value in the vector."""
-    layout, offset = [], 0
-    for v in packed:
+def _layout(packed, chunk=None):
+    """``(variable, vector, offset, size)`` of each packed value and the values of each vector: consecutive
+    values share a vector up to ``chunk`` numbers (None: one vector)."""
+    layout, groups, offset = [], [[]], 0
+    for i, v in enumerate(packed):
         size = int(np.prod(v.aval.shape, dtype=int))
-        layout.append((v, offset, size))
+        if chunk is not None and offset and offset + size > chunk:
+            groups.append([])
+            offset = 0
+        layout.append((v, len(groups) - 1, offset, size))
+        groups[-1].append(i)
         offset += size
-    return layout
+    return layout, groups

@@ -44,6 +44,25 @@ class Plan:
     :mod:`h2loop.core.fastmath` take their vectorisable form."""
     reductions: Reductions | None = None
     """Running reductions computed in the loop instead of logged rows (:mod:`.reductions`)."""
+    logged: tuple[int, ...] | None = None
+    """Indices in ``columns`` of the columns logged, in this order (None: every column); a run that needs a
+    few columns (a fit's residuals) evaluates and keeps only those (:attr:`width` of them)."""
+    lanes: int = 1
+    """Lanes each tick is traced in by a ``vmap`` outside the engine (designs, starts, forward-mode tangent
+    directions): the loop's small buffers (blocks of logged rows, the packed invariants) are sized for them."""
+    checkpoint: bool = False
+    """Wrap each tick in ``jax.checkpoint``: reverse mode through the loop then stores the carry of each tick
+    and recomputes the tick's RK4 stages in the backward pass instead of storing them (no effect on values)."""
+
+    @property
+    def width(self) -> int:
+        """Number of logged columns."""
+        return len(self.columns) if self.logged is None else len(self.logged)
+
+    @property
+    def logged_columns(self) -> tuple[str, ...]:
+        """Labels of the logged columns, in the order of a logged row."""
+        return self.columns if self.logged is None else tuple(self.columns[i] for i in self.logged)
 
     @property
     def method(self) -> str:

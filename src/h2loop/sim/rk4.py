@@ -21,7 +21,7 @@ from .hoist import split
 __all__ = ["rk4_advance"]
 
 
-def rk4_advance(plant, steps_per_tick: int, pack_invariants: bool = True):
+def rk4_advance(plant, steps_per_tick: int, pack_invariants: bool = True, pack: int = 0):
     """Return ``advance(t0, dt, x, u, p) -> (x1, status)`` integrating ``plant.f`` over ``[t0, t0 + dt]``.
 
     Parameters
@@ -32,6 +32,8 @@ def rk4_advance(plant, steps_per_tick: int, pack_invariants: bool = True):
     pack_invariants : bool
         Evaluate what depends only on the parameters and the held inputs once per tick, packed into one
         vector (:func:`.hoist.split`); otherwise XLA hoists it by itself.
+    pack : int
+        At most this many numbers per packed vector (0: one vector).
     """
     m = int(steps_per_tick)
 
@@ -39,7 +41,8 @@ def rk4_advance(plant, steps_per_tick: int, pack_invariants: bool = True):
         h = dt / m
         # what depends only on (p, u) is computed once per tick, packed in one vector (see .hoist)
         if pack_invariants:
-            pre, post = split(lambda inv, var: plant.f(var[0], var[1], inv[1], inv[0]), (p, u), (t0, x))
+            pre, post = split(lambda inv, var: plant.f(var[0], var[1], inv[1], inv[0]), (p, u), (t0, x),
+                              pack or None)
             c = pre((p, u))
 
             def f(t, x):

@@ -55,7 +55,7 @@ def _segment(plant, controllers, signals, pp, cps, plan, carry, n0, n_end):
         solver = _solver(plan, signals)
         update = _updater(plant, controllers, signals, pp, cps, plan)
         tick_fn = _tick(plant, plan, solver, update, pp, check_rows=False)
-        width = len(plan.columns)
+        width = plan.width
 
         def masked(c, n):
             return jax.lax.cond(n < n_end, tick_fn, lambda c, n: (c, jnp.zeros(width)), c, n)

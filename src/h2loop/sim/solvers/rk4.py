@@ -23,12 +23,15 @@ class RK4(AbstractSolver):
     hoist : bool
         Evaluate what depends only on the parameters and the held inputs once per interval, packed into one
         vector (:mod:`h2loop.sim.hoist`); a batch leaves it to XLA (:meth:`batched`).
+    pack : int
+        With ``hoist``, at most this many numbers per packed vector (0: one vector).
 
     Carries no state (``init`` returns an empty tuple) and cannot fail by itself.
     """
 
     step: float = 1e-3
     hoist: bool = True
+    pack: int = 0
     name: ClassVar[str] = "rk4"
 
     def __check_init__(self):
@@ -42,7 +45,8 @@ class RK4(AbstractSolver):
         return ()
 
     def advance(self, plant, t0, dt, x, u, p, state):
-        x1, status = rk4_advance(plant, self.steps(float(dt)), pack_invariants=self.hoist)(t0, dt, x, u, p)
+        x1, status = rk4_advance(plant, self.steps(float(dt)), pack_invariants=self.hoist,
+                                 pack=self.pack)(t0, dt, x, u, p)
         return x1, state, status
 
     def batched(self):
