@@ -3,13 +3,14 @@
 Workloads (issue: calibration):
 
 - the gradient of a 120 s bicycle run (``scenarios/hung2020_flat.toml``, RK4 at 1 ms, 12,001 logged samples)
-  with respect to drag area and rolling coefficient, of the cost ``sum((v - v_ref)^2)``: forward mode (the
-  fit's choice, :func:`h2loop.fitting.problem.dense_jvp`: primal and both tangents in one simulation), on the
-  fit's batched plan and on the packed-invariant plan; reverse mode (``jax.grad``) as the engine runs it, and
-  with every tick checkpointed (``jax.checkpoint`` around the tick, patched into the engine's scan for this
-  measurement only: the reverse pass recomputes each tick instead of storing every RK4 stage); each against
-  the forward run alone in the same process, the engine's fastest (packed invariants, as ``h2loop.simulate``
-  runs it); compile time apart from run time (best of 3, CPU seconds); target gradient <= 5x the forward run;
+  with respect to drag area and rolling coefficient, of the cost ``sum((v - v_ref)^2)`` as the fit's problem
+  (:func:`h2loop.fitting.problem.make_problem`, the speed matched at every sample) computes it: forward mode
+  (the fit's default, :func:`h2loop.fitting.gradient.dense_jvp`: primal and both tangents in one simulation
+  of the plan that logs only the speed); reverse mode (``jax.grad``, ``gradient = "reverse"``) with every tick
+  checkpointed (the default of reverse mode) and without; each against the forward run alone in the same
+  process, the engine's fastest (packed invariants, every column logged, as ``h2loop.simulate`` runs it; the
+  lower of plain ``jax.jit`` and the engine's compiler options), all timed in alternation; compile time apart
+  from run time (best of 3 rounds, CPU seconds); target gradient <= 5x the forward run;
 - a two-parameter fit of a 60 s ride as a user runs it, ``h2loop fit`` as a process, against ``h2loop run`` of
   the same scenario as a process, both with the compilation cache off (whole process: start-up, compilation,
   work, files; CPU time of the child process, wall time beside it); target <= 40x.
@@ -79,15 +80,14 @@ def gradients(reverse=True, rounds=3):
     ref = jax.jit(_loop(120.0, batched=False))(jnp.asarray([0.45, 0.0075]))
     fwd = _problem(Gradient("forward"), ref)
 
-    def grad_of(prob, mode=None):
+    def grad_of(prob, mode=None):  # the cost's gradient: forward mode through the fit's own Jacobian rule
         res = prob.residuals if mode is None else dense_jvp(prob.residuals, mode)
         return jax.jit(jax.grad(lambda th: jnp.sum(res(th) ** 2)))
 
     runs = {"forward run": jax.jit(_loop(120.0, batched=False)),
             "forward run, engine options": jax.jit(_loop(120.0, batched=False),
                                                    compiler_options=ENGINE_COMPILER_OPTIONS),
-            "gradient, forward, lanes": grad_of(fwd, "lanes"),
-            "gradient, forward, jacfwd": grad_of(fwd, "fwd")}
+            "gradient, forward mode": grad_of(fwd, "fwd")}
     if reverse:
         runs["gradient, reverse, checkpointed"] = grad_of(_problem(Gradient("reverse", checkpoint=True), ref))
         runs["gradient, reverse"] = grad_of(_problem(Gradient("reverse", checkpoint=False), ref))
@@ -102,8 +102,8 @@ def gradients(reverse=True, rounds=3):
             jax.block_until_ready(f(theta))
             best[name] = min(best.get(name, np.inf), time.process_time() - t0)
     base = min(best["forward run"], best["forward run, engine options"])
-    ref_grad = out["gradient, forward, lanes"]
-    for name in [n for n in runs if n.startswith("gradient") and n != "gradient, forward, lanes"]:
+    ref_grad = out["gradient, forward mode"]
+    for name in [n for n in runs if n.startswith("gradient") and n != "gradient, forward mode"]:
         err = np.max(np.abs(out[name] - ref_grad) / np.abs(ref_grad))
         print(f"{name} agrees with the fit's forward mode to {err:.1e} (relative)")
     return [record("bicycle 120 s: d cost / d (CdA, Cr)", name, best[name], first[name] - best[name], cpu=True,

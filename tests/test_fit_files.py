@@ -43,6 +43,15 @@ CASES = [
      ["target.x.statistic", "median"]),
     ({"extra": '[target.x]\ncolumn = "sped [m/s]"\nvalue = 1.0\n'}, ["sped [m/s]", "speed [m/s]"]),
     ({"extra": "[options]\nstarts = 0\n"}, ["options.starts", "0", ">= 1"]),
+    # how the residuals are differentiated (h2loop.fitting.gradient)
+    ({"extra": '[options]\ngradient = "backward"\n'}, ["options.gradient", "backward", "forward", "reverse"]),
+    ({"extra": '[options]\ngradient = "forward"\ncheckpoint = true\n'},
+     ["options.checkpoint", "True", 'only with gradient = "reverse"']),
+    ({"extra": '[options]\nadjoint = "adjoint"\n'}, ["options.adjoint", "adjoint", "recursive", "backsolve"]),
+    ({"extra": '[options]\ngradient = "forward"\nadjoint = "backsolve"\n'},
+     ["options.adjoint", "backsolve", 'only with gradient = "reverse"']),
+    ({"extra": '[options]\nadjoint = "backsolve"\n'}, ["options.adjoint", "backsolve", "diffrax", "rk4"]),
+    ({"extra": '[options]\ncheckpoint = "yes"\n'}, ["options.checkpoint", "yes"]),
     ({"extra": '[set]\n"simulation.duration" = 1.0\n'}, ["time [s]", "2", "[0, 1] s"]),
     # scalar targets over windows, relative to others, on several scenarios
     ({"extra": '[target.x]\ncolumn = "speed [m/s]"\nwindow = [1.0, 2.0]\nvalue = 1.0\n'},

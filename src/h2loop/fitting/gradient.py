@@ -2,10 +2,11 @@
 
 The fit file's ``[options]`` choose (:class:`Gradient`):
 
-- ``gradient = "forward"`` (the default: the faster for the few parameters of a fit, ``benchmarks/bench_fit.py``)
-  runs the simulation once per free parameter, each run carrying its primal and one tangent direction, all of
-  them vmapped as lanes of one loop, and keeps the dense ``m x n`` Jacobian (:func:`dense_jvp`);
-  ``gradient = "reverse"`` takes one backward pass per residual (``jax.vjp``, vmapped).
+- ``gradient = "forward"`` (the default but on diffrax's solvers: the faster for the few parameters of a fit,
+  ``benchmarks/bench_fit.py``) runs the simulation once with the primal and every tangent direction and keeps
+  the dense ``m x n`` Jacobian (:func:`dense_jvp`); the plan logs only the columns the residuals read, and its
+  small buffers are sized for the tangents (:attr:`h2loop.sim.plan.Plan.lanes`). ``gradient = "reverse"``
+  takes one backward pass per residual (``jax.vjp``, vmapped): the default on diffrax's adaptive solvers.
 - ``checkpoint = true`` (reverse mode only; the default there) wraps each tick in ``jax.checkpoint``
   (:attr:`h2loop.sim.plan.Plan.checkpoint`): the backward pass recomputes a tick's RK4 stages instead of
   storing every stage of every tick (half the time of plain reverse mode on the 120 s bicycle).
@@ -89,14 +90,15 @@ def dense_jvp(fn, mode: str = "fwd"):
 
     ``jax.linearize`` (what optimistix's ``jac="fwd"`` uses) of the plain simulation keeps every intermediate
     value of every RK4 stage of every tick for its tangent pass, as reverse mode does, and repeats that pass for
-    each product with the Jacobian; here the tangents run with the primal and only the ``m x n`` Jacobian is
-    kept. ``mode="lanes"``: ``n`` lanes of one vmapped simulation, each its own primal and one tangent direction
-    (a tick of a lane is a few fused kernels, as the primal's; with the primal shared by all directions,
-    ``mode="fwd"``, ``jax.jacfwd``, XLA splits a tick into about twice as many kernels for two directions, and
-    on CPU a small loop's cost is its number of kernels: 120 s bicycle, 3x against 5.5-11x the forward run,
-    ``benchmarks/bench_fit.py``). ``mode="fwd"`` stays the choice for a vmapped batch of designs, where the
-    kernels are vectors and the arithmetic counts. ``mode="rev"``: reverse mode (``jax.vjp``, one backward pass
-    per residual, vmapped).
+    each product with the Jacobian; here (``mode="fwd"``) the primal and all ``n`` tangent directions run
+    together in one simulation (``jax.jacfwd``) and only the ``m x n`` Jacobian is kept. ``mode="rev"`` takes
+    it in reverse mode (``jax.vjp``, one backward pass per residual, vmapped).
+
+    The Jacobian is computed at ``stop_gradient(z)``, a point without tangent, and handed to the derivative
+    rule: under the optimiser's ``jax.linearize`` (or ``jax.grad``) the simulation is then traced as it is. A
+    computation inside a derivative rule is partially evaluated instead, which rewrites every loop and hoists
+    each static slice of the packed invariants (:mod:`h2loop.sim.hoist`) out of it as a scalar of its own:
+    hundreds of buffers read by every kernel of the RK4 loop (1.4x the time of the 120 s bicycle's gradient).
 
     Where the Jacobian is not finite or exceeds :data:`JACOBIAN_LIMIT`, the residuals are given as
     :data:`NONFINITE_RESIDUAL`: the optimiser rejects the step, as at a failed simulation. Such exploding
@@ -108,20 +110,12 @@ def dense_jvp(fn, mode: str = "fwd"):
         if mode == "rev":
             r, vjp = jax.vjp(fn, z)
             (J,) = jax.vmap(vjp)(jnp.eye(r.shape[0], dtype=r.dtype))
-        elif mode == "lanes":
-            n = z.shape[0]
-            r, Jt = jax.vmap(lambda zz, dz: jax.jvp(fn, (zz,), (dz,)))(jnp.stack([z] * n),
-                                                                       jnp.eye(n, dtype=z.dtype))
-            J, r = Jt.T, r[0]
         else:
             J, r = jax.jacfwd(lambda x: _twice(fn(x)), has_aux=True)(z)
         bad = ~jnp.all(jnp.isfinite(J)) | (jnp.max(jnp.abs(J), initial=0.0) > JACOBIAN_LIMIT)
         return jnp.where(bad, 0.0, J), jnp.where(bad, NONFINITE_RESIDUAL, r)
 
     def f(z):
-        # (J, r) of a point without a tangent: under jax.linearize (the optimiser's, jax.grad) the simulation
-        # is then traced as it is, not partially evaluated (which splits its loops and scatters their packed
-        # invariants into hundreds of scalars: 1.3-1.5x the time)
         J, r = jacobian(jax.lax.stop_gradient(z))
         return _given(z, J, r)
 

@@ -110,11 +110,8 @@ class Problem:
 
     @property
     def jacobian_mode(self) -> str:
-        """:func:`dense_jvp`'s mode: ``"rev"`` in reverse mode; in forward mode ``"lanes"`` (a lane per
-        direction), ``"fwd"`` (the primal shared by all directions) where a scenario family runs as a batch."""
-        if self.gradient.method == "reverse":
-            return "rev"
-        return "fwd" if any(g.plan.batched for g in self.groups) else "lanes"
+        """:func:`dense_jvp`'s mode: ``"rev"`` in reverse mode, else ``"fwd"`` (:mod:`.gradient`)."""
+        return "rev" if self.gradient.method == "reverse" else "fwd"
 
 
 def make_problem(system, scenario, free: dict, match: dict, data: dict | None, targets: dict | None = None,

@@ -115,7 +115,7 @@ class Options(_Strict):
     rtol: float = pydantic.Field(1e-8, gt=0, le=1)
     atol: float = pydantic.Field(1e-10, gt=0, le=1)
     gradient: Literal["forward", "reverse"] | None = None
-    checkpoint: bool | None = None
+    checkpoint: pydantic.StrictBool | None = None
     adjoint: Literal["recursive", "backsolve"] | None = None
 
     def as_gradient(self) -> Gradient:
