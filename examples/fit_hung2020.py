@@ -6,8 +6,8 @@ Without ``--fit`` it prints, for every published number of Figs. 4-10 (and Table
 value of parameter set ``hung2020`` (the reference specification's calibration), of ``hung2020_fit`` and the
 published one (:func:`h2loop.fitting.published.comparison_column`: seven 120 s scenarios per set, about 20 s
 of CPU). With ``--fit`` it first runs the fit (``examples/fit/hung2020_fit.toml``: eight free constants within
-the ranges of their kind of part, 24 targets on seven scenarios; about 3 CPU minutes) into
-``OUT_DIR/hung2020_fit`` and writes the fitted set to ``src/h2loop/params/hung2020_fit.toml`` (tag C, the fit
+the ranges of their kind of part, 24 targets on seven scenarios, started where a first fit stopped; about 4
+CPU minutes) into ``OUT_DIR/hung2020_fit`` and writes the fitted set to ``src/h2loop/params/hung2020_fit.toml`` (tag C, the fit
 file as source).
 """
 

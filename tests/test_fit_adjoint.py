@@ -2,7 +2,8 @@
 
 diffrax's default adjoint, ``RecursiveCheckpointAdjoint`` (checkpointed reverse mode, discretise-then-optimise),
 is a ``custom_vjp``: forward mode cannot pass it, so a fit whose scenario runs on ``tsit5``/``dopri5``/
-``kvaerno5`` takes its Jacobian in reverse mode (:func:`h2loop.fitting.problem.dense_jvp`, ``mode="rev"``).
+``kvaerno5`` takes its Jacobian in reverse mode by default (:func:`h2loop.fitting.gradient.dense_jvp`,
+``mode="rev"``; the other adjoints: tests/test_fit_gradient.py).
 Oracles: central finite differences of the residuals of the adaptive run (the step-size controller makes them
 smooth only to about its tolerance, so the comparison is to 1e-5 of each column's scale), and recovery of known
 parameters from data the model produced.

@@ -4,7 +4,7 @@ The Jacobian of the residuals is taken in forward mode (``jax.jacfwd`` through t
 parameters and thousands of residuals, and on the 60 s bicycle ride with two free parameters the forward
 Jacobian cost 0.17 s of CPU against 1.6 s for reverse mode's gradient of the scalar cost alone (reverse mode
 stores every RK4 stage of every tick; benchmarks/bench_fit.py). A scenario on one of diffrax's adaptive
-solvers is differentiated in reverse mode instead (:attr:`.problem.Problem.jacobian_mode`). Several starts
+solvers is differentiated in reverse mode by default (``[options] gradient``, :mod:`.gradient`). Several starts
 (a Latin hypercube within the bounds, the given start first) are solved at once under ``jax.vmap``; the best cost wins.
 """
 
