@@ -9,7 +9,8 @@ Workloads (issue: calibration):
   of the plan that logs only the speed); reverse mode (``jax.grad``, ``gradient = "reverse"``) with every tick
   checkpointed (the default of reverse mode) and without; each against the forward run alone in the same
   process, the engine's fastest (packed invariants, every column logged, as ``h2loop.simulate`` runs it; the
-  lower of plain ``jax.jit`` and the engine's compiler options), all timed in alternation; compile time apart
+  lower of plain ``jax.jit`` and the engine's compiler options; the gradients compiled with those options, as
+  the fit compiles its solve), all timed in alternation; compile time apart
   from run time (best of 3 rounds, CPU seconds); target gradient <= 5x the forward run;
 - a two-parameter fit of a 60 s ride as a user runs it, ``h2loop fit`` as a process, against ``h2loop run`` of
   the same scenario as a process, both with the compilation cache off (whole process: start-up, compilation,
@@ -82,7 +83,7 @@ def gradients(reverse=True, rounds=3):
 
     def grad_of(prob, mode=None):  # the cost's gradient: forward mode through the fit's own Jacobian rule
         res = prob.residuals if mode is None else dense_jvp(prob.residuals, mode)
-        return jax.jit(jax.grad(lambda th: jnp.sum(res(th) ** 2)))
+        return jax.jit(jax.grad(lambda th: jnp.sum(res(th) ** 2)), compiler_options=ENGINE_COMPILER_OPTIONS)
 
     runs = {"forward run": jax.jit(_loop(120.0, batched=False)),
             "forward run, engine options": jax.jit(_loop(120.0, batched=False),

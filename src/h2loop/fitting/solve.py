@@ -16,6 +16,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.compiler import ENGINE_COMPILER_OPTIONS
 from .problem import Problem
 
 __all__ = ["Solution", "solve", "latin_hypercube"]
@@ -86,7 +87,9 @@ def solve(problem: Problem, starts: int = 1, seed: int = 0, max_steps: int = 200
         J = J / jax.vmap(jax.grad(problem.transform.to_physical_1))(sol.value, jnp.arange(len(z)))
         return sol.value, jnp.sum(r * r), sol.stats["num_steps"], sol.result, r, J
 
-    z, cost, steps, result, r, J = jax.jit(jax.vmap(one))(z0)
+    # compiled as the engine compiles a run (its gradient of a 120 s bicycle run: 4.2x against 4.9x the forward
+    # run with XLA's default emitter; benchmarks/bench_fit.py)
+    z, cost, steps, result, r, J = jax.jit(jax.vmap(one), compiler_options=ENGINE_COMPILER_OPTIONS)(z0)
     cost = np.asarray(cost)
     best = int(np.nanargmin(np.where(np.isfinite(cost), cost, np.inf)))
     theta = np.asarray(problem.transform.to_physical(z[best]))
