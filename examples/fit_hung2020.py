@@ -7,8 +7,8 @@ value of parameter set ``hung2020`` (the reference specification's calibration),
 published one (:func:`h2loop.fitting.published.comparison_column`: seven 120 s scenarios per set, about 20 s
 of CPU). With ``--fit`` it first runs the fit (``examples/fit/hung2020_fit.toml``: eight free constants within
 the ranges of their kind of part, 24 targets on seven scenarios, started where a first fit stopped; about 4
-CPU minutes) into ``OUT_DIR/hung2020_fit`` and writes the fitted set to ``src/h2loop/params/hung2020_fit.toml`` (tag C, the fit
-file as source).
+CPU minutes) into ``OUT_DIR/hung2020_fit`` and writes the fitted set to ``src/h2loop/params/hung2020_fit.toml``
+(tag C, the fit file as source).
 """
 
 import sys

@@ -65,7 +65,9 @@ def test_rk4_jacobian_of_every_mode_matches_central_differences(gradient, mode):
 
 
 @pytest.mark.parametrize("gradient, atol", [
-    (Gradient("forward"), 1e-5), (Gradient(), 1e-5),
+    (Gradient("forward"), 1e-5),
+    # ~20 s each; the default (recursive) is also tests/test_fit_adjoint.py's
+    pytest.param(Gradient(), 1e-5, marks=pytest.mark.slow),
     pytest.param(Gradient("reverse", adjoint="backsolve"), 1e-4, marks=pytest.mark.slow)])
 def test_diffrax_adjoints_match_central_differences(gradient, atol):
     prob = _problem("tsit5", gradient)
