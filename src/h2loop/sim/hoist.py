@@ -10,7 +10,9 @@ place).
 Performance note (XLA on CPU): XLA hoists loop invariants by itself, but leaves each hoisted value in its own
 buffer, and a loop-body kernel reading thirty such scalars costs the thunk executor several times more per
 call than one reading a single vector (the bicycle's 120 s RK4 loop: 58 → 36 ms, ``python -m
-benchmarks.bench_rhs``).
+benchmarks.bench_rhs``). Traced in several lanes (a ``vmap`` outside the loop: a fit's tangent directions), a
+vector of more than 512 bytes over all lanes sends the loop body's kernels to the thread pool (see
+``h2loop.sim.engine._ticks_per_block``): ``chunk`` splits the pack into vectors under that size.
 """
 
 from __future__ import annotations
