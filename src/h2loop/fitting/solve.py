@@ -4,7 +4,7 @@ The Jacobian of the residuals is taken in forward mode (``jax.jacfwd`` through t
 parameters and thousands of residuals, and on the 60 s bicycle ride with two free parameters the forward
 Jacobian cost 0.17 s of CPU against 1.6 s for reverse mode's gradient of the scalar cost alone (reverse mode
 stores every RK4 stage of every tick; benchmarks/bench_fit.py). A scenario on one of diffrax's adaptive
-solvers is differentiated in reverse mode instead (:attr:`.problem.Problem.jacobian_mode`). Several starts
+solvers is differentiated in reverse mode by default (``[options] gradient``, :mod:`.gradient`). Several starts
 (a Latin hypercube within the bounds, the given start first) are solved at once under ``jax.vmap``; the best cost wins.
 """
 
@@ -16,6 +16,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..core.compiler import ENGINE_COMPILER_OPTIONS
 from .problem import Problem
 
 __all__ = ["Solution", "solve", "latin_hypercube"]
@@ -86,7 +87,9 @@ def solve(problem: Problem, starts: int = 1, seed: int = 0, max_steps: int = 200
         J = J / jax.vmap(jax.grad(problem.transform.to_physical_1))(sol.value, jnp.arange(len(z)))
         return sol.value, jnp.sum(r * r), sol.stats["num_steps"], sol.result, r, J
 
-    z, cost, steps, result, r, J = jax.jit(jax.vmap(one))(z0)
+    # compiled as the engine compiles a run (its gradient of a 120 s bicycle run: 4.2x against 4.9x the forward
+    # run with XLA's default emitter; benchmarks/bench_fit.py)
+    z, cost, steps, result, r, J = jax.jit(jax.vmap(one), compiler_options=ENGINE_COMPILER_OPTIONS)(z0)
     cost = np.asarray(cost)
     best = int(np.nanargmin(np.where(np.isfinite(cost), cost, np.inf)))
     theta = np.asarray(problem.transform.to_physical(z[best]))
