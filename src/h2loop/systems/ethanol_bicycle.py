@@ -15,6 +15,8 @@ The system definition does not fix a solver: the scenario chooses it.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..controllers.chain_supervisor import ChainSupervisor
@@ -37,7 +39,7 @@ from ..models.streams import INERT, SPECIES
 from ..models.totaliser import ShaftMeter, Totaliser
 from .base import System
 from .ethanol_bicycle_init import steady_chain, tube
-from .ethanol_bicycle_report import OVERVIEW, summarize, with_columns
+from .ethanol_bicycle_report import OVERVIEW, metric_reductions, summarize, with_columns
 from .ethanol_bicycle_ticks import ChainTicks
 
 __all__ = ["build", "plant", "ticks", "controllers", "signals", "initial_buffer", "binding", "staircase", "NAMES",
@@ -170,5 +172,7 @@ def build(params) -> System:
     steady = steady_chain(params)
     plant_ = ticks(params, steady)
     sup = controllers(params, steady)[0]
+    tick = float(params["controller.chain_sample_time"])
     return System(plant_, (sup,), signals(params), overview=OVERVIEW, summarize=summarize,
-                  postprocess=lambda traj: with_columns(traj, plant_.chain, params), binding=binding())
+                  postprocess=lambda traj: with_columns(traj, plant_.chain, params), binding=binding(),
+                  reductions=functools.partial(metric_reductions, tick=tick))

@@ -21,7 +21,8 @@ from ..core.trajectory import Trajectory
 from ..models.streams import ATOMS, H2O, O2_ATOMS, SPECIES
 from ..sim.outputs import output_columns
 
-__all__ = ["with_columns", "balances", "summarize", "OVERVIEW", "LHV_ETHANOL", "MOLAR_MASS_ETHANOL"]
+__all__ = ["with_columns", "balances", "summarize", "metric_reductions", "OVERVIEW", "LHV_ETHANOL",
+           "MOLAR_MASS_ETHANOL"]
 
 LHV_ETHANOL = 1235.23e3
 """J/mol, liquid ethanol (1277.546 kJ/mol gas − 42.32 vaporisation; chain spec §8)."""
@@ -75,6 +76,50 @@ def balances(cols, params) -> dict:
               - np.asarray(cols["H2 purged [mol]"]) - (held[:, 0] - held[0, 0]))
     return {"atoms": a_in - a_out, "atoms in": a_in, "H2 ledger": ledger,
             "H2 produced": np.asarray(cols["H2 produced [mol]"])}
+
+
+_FINALS = ("distance [m]", "ethanol used [mol]", "water used [mol]", "H2 produced [mol]", "H2 oxidised [mol]",
+           "H2 consumed [mol]", "H2 purged [mol]", "stack energy [J]", "wheel energy [J]")
+
+
+def _same(v):
+    return v
+
+
+def _per_km(n_e, x):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(x > 0, MOLAR_MASS_ETHANOL * n_e / (x / 1000.0), np.nan)
+
+
+def _efficiency(energy, n_e):
+    return energy / (n_e * LHV_ETHANOL)
+
+
+def metric_reductions(duration: float, tick: float = 1.0) -> dict:
+    """:func:`summarize`'s metrics as running reductions of a run of ``duration`` [s] logging every supervisor
+    tick ``tick`` [s]: ``{metric: (keys, combine)}`` (:attr:`~h2loop.systems.base.System.reductions`).
+
+    The same definitions over the same samples: finals, the extremes of anode CO, buffer pressure and PAS
+    derate, and the derate time as ``tick`` × the number of samples before the last with ``s_p < 1`` (the
+    sample mean of the indicator ``PAS derated`` over ``[0, duration)`` times their count). The total
+    condensate (a sum of two logged columns) is left to the logged path.
+    """
+    n = round(duration / tick)
+
+    def derate_time(mean):
+        return tick * np.round(mean * n)
+
+    out = {f"final {k}": (((k, "final"),), _same) for k in _FINALS}
+    out |= {"system efficiency [-]": ((("stack energy [J]", "final"), ("ethanol used [mol]", "final")), _efficiency),
+            "wheel efficiency [-]": ((("wheel energy [J]", "final"), ("ethanol used [mol]", "final")), _efficiency),
+            "ethanol per km [g/km]": ((("ethanol used [mol]", "final"), ("distance [m]", "final")), _per_km),
+            "max anode CO [ppm]": ((("anode CO [ppm]", "max"),), _same),
+            "min buffer pressure [bar]": ((("buffer pressure [bar]", "min"),), _same),
+            "max buffer pressure [bar]": ((("buffer pressure [bar]", "max"),), _same),
+            "min PAS derate [-]": ((("PAS derate [-]", "min"),), _same)}
+    if n >= 1:
+        out["derate time [s]"] = ((("PAS derated [-]", "sample_mean", 0.0, float(duration)),), derate_time)
+    return out
 
 
 def summarize(traj) -> dict:

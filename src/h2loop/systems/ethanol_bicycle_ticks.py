@@ -46,6 +46,11 @@ BIKE_PARTS = ("stack", "converter", "motor", "bike", "wheel")
 """The components advanced at the bicycle's step."""
 MEASURED = ("reformer H2", "reformer CO", "reformer CO2", "reformer CH4", "reformer EtOH", "reformer AcH",
             "buffer pressure", "anode H2O fraction")
+"""The chain outputs the supervisor measures, first among the plant's outputs."""
+EXTRA = (Variable("anode CO", "ppm", "x_CO (wet) of the buffer"),
+         Variable("PAS derated", "-", "1 while the assist derate acts (s_p < 1 from p_B), else 0"))
+"""The outputs after :data:`MEASURED`: the sweep's worst anode CO and derate time are running reductions of
+them (:func:`h2loop.systems.ethanol_bicycle_report.metric_reductions`)."""
 
 
 def _ratio(a, b, what):
@@ -103,7 +108,7 @@ class ChainTicks(AbstractPlant):
             tuple(Variable(f"speed controller state {i}", "-") for i in range(flat.shape[0]))
         self.inputs = tuple(v for v in chain.inputs if v.name != "converter ratio")
         by_name = {v.name: v for v in chain.outputs}
-        self.outputs = tuple(by_name[n] for n in MEASURED)
+        self.outputs = tuple(by_name[n] for n in MEASURED) + EXTRA
         ts = float(speed.sample_time)
         sub = float(coupling_tick)
         h_r, h_b = min(float(reformer_step), sub), min(float(buffer_step), sub)
@@ -149,7 +154,15 @@ class ChainTicks(AbstractPlant):
         out = self.chain.components["reformer"].outlet(x[a:b], pc["reformer"])
         a, _ = self._slice("buffer")
         q = self.chain.components["buffer"].terms(x[a:a + 8], jnp.zeros(10), pc["buffer"])
-        return jnp.stack([out[0], out[1], out[2], out[3], out[6], out[7], q["p"], q["x"][H2O]])
+        derated = (self._derate(q["p"], p) < 1.0).astype(float)
+        return jnp.stack([out[0], out[1], out[2], out[3], out[6], out[7], q["p"], q["x"][H2O], 1e6 * q["x"][1],
+                          derated])
+
+    @staticmethod
+    def _derate(p_b, p):
+        """s_p = clamp((p_B − p_min)/(p_low − p_min), 0, 1) (spec §5.6)."""
+        p_min, p_low = p["init"]["derate"][0], p["init"]["derate"][1]
+        return jnp.clip((p_b - p_min) / (p_low - p_min), 0.0, 1.0)
 
     def constrain(self, x, p):
         return x
@@ -248,8 +261,7 @@ class ChainTicks(AbstractPlant):
         snames = [v.name for v in bs.states]
         onames = [v.name for v in bs.outputs]
         k0 = jnp.round(t0 / ts)
-        p_min, p_low = p["init"]["derate"][0], p["init"]["derate"][1]
-        s_p = jnp.clip((q["p"] - p_min) / (p_low - p_min), 0.0, 1.0)  # spec §5.6, from p_B at the coupling tick
+        s_p = self._derate(q["p"], p)  # spec §5.6, from p_B at the coupling tick
 
         def inputs(d, grade):
             vals = {**ext, "grade": grade, "converter ratio": d}
