@@ -1,5 +1,10 @@
 """The local backend: chunks run in a small thread pool (JAX releases the GIL while a compiled batch runs, so
-two chunks keep both cores busy); each finished chunk is written before the next result is reported."""
+two chunks keep both cores busy); each finished chunk is written before the next result is reported.
+
+Every chunk is submitted at once: the first calls to compile the batch wait for one compilation (JAX compiles a
+function once for concurrent callers) and then share it. Running the first chunk alone instead left a core idle
+for a whole chunk (the chain's buffer sweep: 10 chunks of 50 one-hour rides took 6 rounds instead of 5).
+"""
 
 from __future__ import annotations
 
@@ -27,12 +32,8 @@ def run_local(spec, out_dir, chunks, workers=None):
             write_part(out_dir, rows, tag)
             yield [r["status"] for r in rows]
         return
-    # the first chunk alone: it compiles the batch once, and the threads then share the compiled loop
-    rows = run_chunk(spec, chunks[0], ref)
-    write_part(out_dir, rows, tag)
-    yield [r["status"] for r in rows]
     with ThreadPoolExecutor(max_workers=n) as pool:
-        pending = [pool.submit(run_chunk, spec, chunk, ref) for chunk in chunks[1:]]
+        pending = [pool.submit(run_chunk, spec, chunk, ref) for chunk in chunks]
         for fut in pending:
             rows = fut.result()
             write_part(out_dir, rows, tag)
