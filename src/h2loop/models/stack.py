@@ -35,6 +35,7 @@ import equinox as eqx
 import jax.numpy as jnp
 import numpy as np
 
+from ..core import fastmath
 from ..core.declare import Param
 from ..core.errors import ParameterError
 from ..core.plant import AbstractPlant
@@ -132,7 +133,8 @@ class PemStack(AbstractPlant):
         y_c = 0.5 * (x_o2 + x_o2 * (lam - 1.0) / (lam - x_o2))
         v = eqs.cell_voltage_rhs(j, {**p, "fuel_pressure": p_h2, "oxygen_fraction": y_c}, xp)
         jc = xp.maximum(xp.minimum(j, eqs.J_CLAMP * p["limiting_current_density"]), 0.0)
-        eta = p["co_tafel_slope"] * xp.log(1.0 + p_co / p["co_reference_pressure"] * xp.sqrt(jc / p_h2))
+        log = fastmath.log if xp is jnp else xp.log  # vectorisable in a batch, as the losses of cell_voltage_rhs
+        eta = p["co_tafel_slope"] * log(1.0 + p_co / p["co_reference_pressure"] * xp.sqrt(jc / p_h2))
         return v - eta, eta
 
     def terms(self, i_st, p, xp=jnp, u=None) -> dict:
