@@ -181,8 +181,8 @@ def _sweeps(n, sh, full):
         line += (f"; pure-H2 bicycle {rb[0]:.2f} / {rb[1]:.2f}; chain / bicycle cost: wall {rb[0] / rc[0]:.2f}x, "
                  f"CPU {rb[1] / rc[1]:.2f}x")
     print(line)
-    print(f"500 designs of 1 h at this rate: {500 / rc[0]:.1f} min wall ({500 / rc[1]:.1f} CPU-minutes; "
-          f"compilation apart)")
+    print(f"500 designs of 1 h at this rate: {500 / rc[0]:.1f} min wall, {500 / rc[1]:.1f} CPU-minutes (so "
+          f"{500 / rc[1] / 2:.1f} min on two free cores; compilation apart)")
     return recs
 
 
