@@ -1,14 +1,21 @@
 """Options h2loop passes to XLA when it compiles a simulation (``jax.jit(..., compiler_options=...)``).
 
-``xla_cpu_use_fusion_emitters = False`` selects XLA's classic CPU kernel emitter for the engine's loops. Their
-kernels are small computations run thousands of times; with the classic emitter they compile in about half the
-time and run faster (the bicycle's RK4 loop, ``python -m benchmarks.bench_rhs``: the newer emitter takes 1.1×
-as long for a single run, 1.7× for a batch of 1000 designs). Other backends ignore the option.
+``xla_cpu_use_fusion_emitters = False`` selects XLA's classic CPU kernel emitter for the engine's single-run
+loops: their kernels are small scalar computations run thousands of times, which the classic emitter compiles in
+about half the time and runs faster (the bicycle's RK4 loop, ``python -m benchmarks.bench_rhs``: the newer
+emitter takes 1.4× as long). Batched loops take the newer emitter (:data:`BATCH_COMPILER_OPTIONS`). Other
+backends ignore the option.
 """
 
 from __future__ import annotations
 
-__all__ = ["ENGINE_COMPILER_OPTIONS"]
+__all__ = ["BATCH_COMPILER_OPTIONS", "ENGINE_COMPILER_OPTIONS"]
 
 ENGINE_COMPILER_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
 """Compiler options of the simulation engine's jit-compiled functions."""
+
+BATCH_COMPILER_OPTIONS = {"xla_cpu_use_fusion_emitters": True}
+"""Compiler options of the engine's batched loops (``batch``, ``batch_reduce``). Over a batch the kernels are
+vectors of designs, and with the vectorisable ``log``/``cos`` of :mod:`h2loop.core.fastmath` XLA's newer fusion
+emitter runs the bicycle's RK4 loop 2.5× faster than the classic one (1000 designs: 58 against 146 ns per
+design-step, ``python -m benchmarks.bench_rhs``)."""

@@ -10,7 +10,7 @@ import equinox as eqx
 import jax
 import numpy as np
 
-from ..core.compiler import ENGINE_COMPILER_OPTIONS
+from ..core.compiler import BATCH_COMPILER_OPTIONS
 from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario
 from .engine import STATUS_MESSAGES, run_reduced
@@ -47,7 +47,7 @@ class Reduced:
         return [STATUS_MESSAGES.get(int(s), f"unknown status {s}") for s in self.status]
 
 
-@eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
+@eqx.filter_jit(compiler_options=BATCH_COMPILER_OPTIONS)
 def _run(plant, controllers, signals, pp, cps, plan, axes):
     return jax.vmap(lambda a, b: run_reduced(plant, controllers, signals, a, b, plan), in_axes=axes)(pp, cps)
 

@@ -11,7 +11,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..core.compiler import ENGINE_COMPILER_OPTIONS
+from ..core.compiler import BATCH_COMPILER_OPTIONS, ENGINE_COMPILER_OPTIONS
 from ..core.controller import AbstractController
 from ..core.errors import H2loopError, ParameterError, SimulationError
 from ..core.plant import AbstractPlant
@@ -66,7 +66,7 @@ def _run_single(plant, controllers, signals, pp, cps, plan):
     return run(plant, controllers, signals, pp, cps, plan)
 
 
-@eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
+@eqx.filter_jit(compiler_options=BATCH_COMPILER_OPTIONS)
 def _run_batch(plant, controllers, signals, pp, cps, plan, axes):
     return jax.vmap(lambda a, b: run(plant, controllers, signals, a, b, plan), in_axes=axes)(pp, cps)
 
