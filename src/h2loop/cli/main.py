@@ -219,9 +219,7 @@ def _cmd_run(args):
     spec = load_scenario(args.scenario, parse_overrides(args.overrides))
     check_out_dir(args.out, RUN_FILES)  # before simulating: a bad --out costs nothing
     _enable_cache()
-    # plain lines, no rich console: importing rich would cost a small run a tenth of a second; the progress
-    # line only on a terminal, on stderr, so that an error is the only thing a failing run prints
-    if sys.stderr.isatty():
+    if sys.stderr.isatty():  # plain lines (rich costs a small run 0.1 s); a failing run prints its error only
         print(f"simulating {Path(args.scenario).name} ...", file=sys.stderr, flush=True)
     system, traj, summary = run_spec(spec)
     paths = write_run(args.out, system, traj, summary)
