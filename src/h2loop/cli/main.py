@@ -149,30 +149,13 @@ def main(argv=None) -> int:
     """Entry point of the ``h2loop`` command; returns the exit status.
 
     Without ``argv`` (the ``h2loop`` command itself, its arguments from ``sys.argv``) the process ends here
-    once the command is done (:func:`_exit`); with ``argv`` (a call from Python) it returns.
+    once the command is done (:func:`h2loop.cli.exit.end_process`); with ``argv`` (a call from Python) it returns.
     """
     if argv is None:
-        _exit(_main(sys.argv[1:]))
+        from .exit import end_process
+
+        end_process(_main(sys.argv[1:]))
     return _main(list(argv))
-
-
-def _exit(status: int) -> None:
-    """End the process with ``status`` without tearing the interpreter down, when nothing else runs in it.
-
-    Freeing every module and object of a process that has imported JAX costs about 0.3 s of CPU, a fifth of a
-    small ``h2loop run``; the command has closed its files by now, so only the standard streams are flushed.
-    With another thread or a child process still alive the ordinary exit runs (it waits for them).
-    """
-    import os
-    import threading
-
-    alive = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
-    mp = sys.modules.get("multiprocessing")  # not imported: no child process of it
-    if alive or (mp is not None and mp.active_children()):
-        sys.exit(status)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
 
 
 def _main(argv: list) -> int:
