@@ -6,14 +6,13 @@ with numpy, the metrics taken by the system's ``summarize``): the same metrics t
 
 from pathlib import Path
 
-import numpy as np
-
 from h2loop.run import prepare
 from h2loop.sweep import load_sweep
 from h2loop.sweep.designs import designs
 from h2loop.sweep.reduced import reduction_plan
 from h2loop.sweep.runner import run_chunk
 from h2loop.systems.ethanol_bicycle_report import metric_reductions
+from sweep_rows import assert_same_rows
 
 SWEEP = Path(__file__).resolve().parents[1] / "sweeps" / "ethanol_bicycle_buffer.toml"
 
@@ -37,10 +36,4 @@ def test_buffer_sweep_metrics_in_the_loop_equal_the_logged_path():
     assert [r["status"] for r in fast] == ["ok"] * 2
     assert fast[0]["metric:derate time [s]"] > 0 and fast[0]["metric:min PAS derate [-]"] < 1.0
     assert fast[1]["metric:derate time [s]"] == 0.0
-    for a, b in zip(fast, slow, strict=True):
-        assert set(a) == set(b)
-        for k in a:
-            if k.startswith("metric:"):
-                np.testing.assert_allclose(a[k], b[k], rtol=1e-12, atol=1e-300, err_msg=k)
-            else:
-                assert a[k] == b[k], k
+    assert_same_rows(fast, slow)

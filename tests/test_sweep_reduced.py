@@ -16,6 +16,7 @@ from h2loop.sweep.designs import designs
 from h2loop.sweep.reduced import reduction_plan
 from h2loop.sweep.runner import run_chunk
 from h2loop.systems.bicycle import metric_reductions
+from sweep_rows import assert_same_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -42,13 +43,7 @@ def test_bicycle_metrics_in_the_loop_equal_the_logged_path(tmp_path):
     fast = run_chunk(spec, chunk, ref)
     slow = run_chunk(spec, chunk, ref, reduce=False)
     assert [r["status"] for r in fast] == ["ok"] * 3
-    for a, b in zip(fast, slow, strict=True):
-        assert set(a) == set(b)
-        for k in a:
-            if k.startswith("metric:"):
-                np.testing.assert_allclose(a[k], b[k], rtol=1e-12, atol=1e-300, err_msg=k)
-            else:
-                assert a[k] == b[k], k
+    assert_same_rows(fast, slow)
 
 
 @pytest.mark.slow

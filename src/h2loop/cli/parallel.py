@@ -18,10 +18,9 @@ import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
-from rich.live import Live
 from rich.text import Text
 
-from .progress import Estimates, clock
+from .progress import Estimates, LiveLine, clock, live_line
 
 __all__ = ["run_parallel", "ParallelProgress"]
 
@@ -55,7 +54,7 @@ def _study(name: str, out: str, quick: bool):
     return res
 
 
-class ParallelProgress:
+class ParallelProgress(LiveLine):
     """A live line ``elapsed · ≈ remaining · [done/total] study: step | study: step`` for studies running side
     by side; the remaining time is the longer of what the running studies have left and the work still
     queued shared by the workers (from the last run's times, :class:`~h2loop.cli.progress.Estimates`)."""
@@ -65,14 +64,7 @@ class ParallelProgress:
         self.t_all = time.perf_counter()
         self.running: dict[str, list] = {}  # study -> [start time, step, steps {step: offset}]
         self.done: set[str] = set()
-        self.live = Live(console=console, refresh_per_second=4, transient=True, get_renderable=self._render)
-
-    def __enter__(self):
-        self.live.__enter__()
-        return self
-
-    def __exit__(self, *exc):
-        return self.live.__exit__(*exc)
+        self.live = live_line(console, self._render)
 
     def update(self, study: str, step: str, at: float) -> None:
         """A worker reports ``step`` of ``study`` (``at``: its wall-clock time, ``time.time()``)."""

@@ -73,15 +73,13 @@ def clock(seconds: float) -> str:
     return f"{s // 60}:{s % 60:02d}" if s >= 60 else f"{s} s"
 
 
-class StudyProgress:
-    """A live line ``elapsed · ≈ remaining · study: step``, for the studies ``names`` run one after another."""
+def live_line(console, render) -> Live:
+    """A transient line on ``console``, redrawn four times a second by ``render``."""
+    return Live(console=console, refresh_per_second=4, transient=True, get_renderable=render)
 
-    def __init__(self, console, names, quick: bool | dict, estimates: Estimates):
-        """``quick``: the mode of every study, or ``{study: quick}`` (the main job mixes them)."""
-        self.names, self.modes, self.est = list(names), quick, estimates
-        self.t_all = self.t_study = self.t_step = time.perf_counter()
-        self.study, self.step, self.step_offset, self.steps = None, "starting", None, {}
-        self.live = Live(console=console, refresh_per_second=4, transient=True, get_renderable=self._render)
+
+class LiveLine:
+    """A context manager over ``self.live`` (a :func:`live_line`): the line shows while the block runs."""
 
     def __enter__(self):
         self.live.__enter__()
@@ -89,6 +87,17 @@ class StudyProgress:
 
     def __exit__(self, *exc):
         return self.live.__exit__(*exc)
+
+
+class StudyProgress(LiveLine):
+    """A live line ``elapsed · ≈ remaining · study: step``, for the studies ``names`` run one after another."""
+
+    def __init__(self, console, names, quick: bool | dict, estimates: Estimates):
+        """``quick``: the mode of every study, or ``{study: quick}`` (the main job mixes them)."""
+        self.names, self.modes, self.est = list(names), quick, estimates
+        self.t_all = self.t_study = self.t_step = time.perf_counter()
+        self.study, self.step, self.step_offset, self.steps = None, "starting", None, {}
+        self.live = live_line(console, self._render)
 
     def start(self, study: str) -> None:
         """A new study begins."""
