@@ -4,9 +4,10 @@ The loop is the engine's own ``rk4_advance`` (10 steps of 1 ms per 10 ms tick) u
 converter ratio held at 0.5 and the spec's grade staircase, so only the right-hand side's cost differs:
 
 - single run, 120 s: invariants packed into one vector (``sim/hoist.py``, the engine's choice) against left
-  to XLA's own hoisting, each with XLA's classic CPU emitter (the engine's) and with the newer one;
+  to XLA's own hoisting, each with XLA's classic CPU emitter (the engine's for single runs) and the newer one;
 - batch of the spec's 1000 designs (40 × 25 cells × pressure), 12 s: ``log``/``cos`` in their vector form
-  (``core/fastmath.py``, the engine's choice for batches) against the C library, both emitters.
+  (``core/fastmath.py``, the engine's choice for batches) against the C library, both emitters (the newer
+  one is the engine's for batches, ``core/compiler.py``).
 
 All variants are compiled first, then run in turn ``--repeat`` times (best kept), so machine noise hits them
 alike. Ratios are against the engine's choice in the same process.
@@ -26,6 +27,7 @@ import numpy as np
 
 from h2loop import params
 from h2loop.core import fastmath
+from h2loop.core.compiler import BATCH_COMPILER_OPTIONS, ENGINE_COMPILER_OPTIONS
 from h2loop.sim.rk4 import rk4_advance
 from h2loop.systems import bicycle as bike
 
@@ -53,6 +55,10 @@ def _loop(plant, n_ticks, pack, vector, batched, emitters):
     return jax.jit(run, compiler_options={"xla_cpu_use_fusion_emitters": emitters})
 
 
+SINGLE_EMITTER = ENGINE_COMPILER_OPTIONS["xla_cpu_use_fusion_emitters"]  # the engine's choices
+BATCH_EMITTER = BATCH_COMPILER_OPTIONS["xla_cpu_use_fusion_emitters"]
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 5
@@ -64,11 +70,11 @@ def main(argv=None):
     for pack, emit in itertools.product((True, False), (False, True)):
         impl = f"{'packed' if pack else 'XLA-hoisted'} invariants, {'new' if emit else 'classic'} emitter"
         cases.append(("RK4 loop, single run, 120 s", impl, p1, _loop(plant, 12_000, pack, False, False, emit),
-                      pack and not emit, 120_000))
+                      pack and emit == SINGLE_EMITTER, 120_000))
     for vector, emit in itertools.product((True, False), (False, True)):
         impl = f"{'vector' if vector else 'C-library'} log/cos, {'new' if emit else 'classic'} emitter"
         cases.append(("RK4 loop, 1000 designs, 12 s", impl, pb, _loop(plant, 1_200, False, vector, True, emit),
-                      vector and not emit, 1000 * 12_000))
+                      vector and emit == BATCH_EMITTER, 1000 * 12_000))
     compiled, compile_s = [], []
     for _, _, args, fn, _, _ in cases:
         t0 = time.perf_counter()

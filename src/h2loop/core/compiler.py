@@ -2,9 +2,9 @@
 
 ``xla_cpu_use_fusion_emitters = False`` selects XLA's classic CPU kernel emitter for the engine's single-run
 loops: their kernels are small scalar computations run thousands of times, which the classic emitter compiles in
-about half the time and runs faster (the bicycle's RK4 loop, ``python -m benchmarks.bench_rhs``: the newer
-emitter takes 1.4× as long). Batched loops take the newer emitter (:data:`BATCH_COMPILER_OPTIONS`). Other
-backends ignore the option.
+less time and runs at least as fast (the bicycle's RK4 loop, ``python -m benchmarks.bench_rhs``: the newer
+emitter took 0.97× and 1.37× as long in two runs). Batched loops take the newer emitter
+(:data:`BATCH_COMPILER_OPTIONS`). Other backends ignore the option.
 """
 
 from __future__ import annotations
