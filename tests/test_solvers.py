@@ -155,7 +155,7 @@ def test_ros3_carried_state_continues_and_restarts_when_the_caller_changes_x():
 def test_ros3_carried_equals_restarted_and_scipy_on_the_reformer():
     """Oracle: scipy solve_ivp BDF (exact Jacobian, rtol 1e-10) on the 76-state reformer (4 nodes per stage),
     +10 % ethanol step, 1 s ticks over 30 s; the carried and the restarted ROS3 and ROS34PW2 (Jacobian kept
-    over steps and ticks) agree with it and the two ROS3 with each other."""
+    over steps and ticks, by differences and exact) agree with it and the two ROS3 with each other."""
     plant = make_plant(params.load("garcia2012").with_overrides({"plant.nodes": 4, "plant.layout": "285"}))
     p = plant.params
     u0 = np.asarray(plant.nominal_inputs(p))
@@ -169,7 +169,7 @@ def test_ros3_carried_equals_restarted_and_scipy_on_the_reformer():
                     jac=lambda t, z: np.asarray(jj(z)), t_eval=np.arange(31.0)).y.T
     runs = {}
     for key, solver in ((True, ROS3(1e-8, 1e-13)), (False, ROS3(1e-8, 1e-13, carry=False)),
-                        ("W", ROS34PW2(1e-8, 1e-13))):
+                        ("W", ROS34PW2(1e-8, 1e-13)), ("W exact", ROS34PW2(1e-8, 1e-13, jacobian="exact"))):
         tr = simulate(plant, None, Scenario(30.0, sig, solver=solver, tick=1.0))
         runs[key] = np.stack([tr[v.label] for v in plant.states], axis=1)
     scale = np.abs(ref).max(axis=0)

@@ -178,6 +178,11 @@ class Composite(AbstractPlant):
         v = {"state": plant.states, "input": plant.inputs, "output": plant.outputs}[kind][index]
         return dict(self.names).get(f"{comp}.{v.name}", f"{comp}.{v.name}")
 
+    @property
+    def costly_initial_state(self) -> bool:
+        """Whether a component's initial state is costly (:attr:`AbstractPlant.costly_initial_state`)."""
+        return any(c.costly_initial_state for c in self.components.values())
+
     def initial_state(self, p):
         parts = [jnp.reshape(jnp.asarray(c.initial_state(p[n]), dtype=float), (-1,))
                  for n, c in ((n, self.components[n]) for n in self._names)]

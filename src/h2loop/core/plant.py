@@ -49,6 +49,11 @@ class AbstractPlant(eqx.Module):
         """The state the scenario starts from unless it names another. Default: zeros."""
         return jnp.zeros((len(self.states),))
 
+    costly_initial_state: ClassVar[bool] = False
+    """True for a plant whose :meth:`initial_state` solves for something (a steady state by iteration). A
+    single run (:func:`h2loop.simulate`) then evaluates it before the loop, with its own compiled program shared
+    by every loop of the plant, instead of compiling it into each loop; a batch keeps it inside (per design)."""
+
     def evaluate_outputs(self, t, x, u, p, xp=jnp):
         """:meth:`g` in array namespace ``xp``: ``numpy`` evaluates logged samples (arrays of samples in every
         ``x[i]``, ``u[i]``) without compiling. Default: :meth:`g` (JAX). A component whose equations are

@@ -49,13 +49,14 @@ class LoopCarry(NamedTuple):
     acc: tuple | None  # running reductions (:mod:`.reductions`), None when none are asked for
 
 
-def run(plant, controllers, signals, pp, cps, plan: Plan):
+def run(plant, controllers, signals, pp, cps, plan: Plan, x0=None):
     """Run one simulation; return ``(rows, status, fail_tick)`` with ``rows`` of shape (n_logs + 1, n_cols).
 
+    ``x0``: the plant's initial state when evaluated before the loop (None: ``plant.initial_state(pp)`` in it).
     Traced with the vectorisable ``log``/``cos`` of :mod:`h2loop.core.fastmath` when ``plan.batched``.
     """
     with fastmath.vector_math(plan.batched):
-        rows, status, fail, _ = _run(plant, controllers, signals, pp, cps, plan)
+        rows, status, fail, _ = _run(plant, controllers, signals, pp, cps, plan, x0)
     return rows, status, fail
 
 
@@ -108,8 +109,9 @@ def _updater(plant, controllers, signals, pp, cps, plan: Plan):
     return update
 
 
-def _initial_carry(plant, controllers, signals, pp, cps, plan: Plan, solver, check_rows: bool) -> LoopCarry:
-    x0 = jnp.asarray(plant.initial_state(pp), dtype=float)
+def _initial_carry(plant, controllers, signals, pp, cps, plan: Plan, solver, check_rows: bool,
+                   x0=None) -> LoopCarry:
+    x0 = jnp.asarray(plant.initial_state(pp) if x0 is None else x0, dtype=float)
     for idx, value in plan.initial:
         x0 = x0.at[idx].set(value)
     held0 = [c.initial_output(cp) for c, cp in zip(controllers, cps, strict=True)]
@@ -156,7 +158,7 @@ def _solver(plan: Plan, signals):
     return solver
 
 
-def _run(plant, controllers, signals, pp, cps, plan: Plan):
+def _run(plant, controllers, signals, pp, cps, plan: Plan, x0=None):
     solver = _solver(plan, signals)
     tick, red = plan.tick, plan.reductions
     update = _updater(plant, controllers, signals, pp, cps, plan)
@@ -166,7 +168,7 @@ def _run(plant, controllers, signals, pp, cps, plan: Plan):
     tick_fn = _tick(plant, plan, solver, update, pp, check_rows)
     if plan.checkpoint:
         tick_fn = jax.checkpoint(tick_fn)
-    carry = _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows)
+    carry = _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows, x0)
     carry, rows = _scan(tick_fn, carry, plan)
     *_, last = update(jnp.asarray(plan.n_ticks), carry.x, carry.u, carry.held, carry.cstates)
     if check_rows:

@@ -62,8 +62,17 @@ def _strong(tree):
 
 
 @eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
-def _run_single(plant, controllers, signals, pp, cps, plan):
-    return run(plant, controllers, signals, pp, cps, plan)
+def _run_single(plant, controllers, signals, pp, cps, plan, x0=None):
+    return run(plant, controllers, signals, pp, cps, plan, x0)
+
+
+def _initial_state(plant, pp):
+    """The initial state evaluated before the loop, for a plant with a costly one (else None: in the loop).
+
+    Called outside the loop's program (under an outer trace it is traced there), so a plant whose
+    ``initial_state`` runs its own jit-compiled solve (the reformer's node marching) compiles that once per
+    process instead of once inside every loop (the reformer's loops: about 1 s of compilation each)."""
+    return jnp.asarray(plant.initial_state(pp), dtype=float) if plant.costly_initial_state else None
 
 
 @eqx.filter_jit(compiler_options=BATCH_COMPILER_OPTIONS)
@@ -157,7 +166,7 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
     signals, ctrls = _strong(dict(scenario.signals)), _strong(ctrls)
     t0 = time.perf_counter()
     if segment is None:
-        rows, status, fail = _run_single(_strong(plant), ctrls, signals, pp, cps, plan)
+        rows, status, fail = _run_single(_strong(plant), ctrls, signals, pp, cps, plan, _initial_state(plant, pp))
         rows = np.asarray(rows)
         status, fail = int(status), int(fail)
     else:

@@ -138,11 +138,13 @@ class ReformerPlant(AbstractPlant):
         o = lay.outlet(x, self.layout, self.nodes)
         return jnp.stack([o[3], o[4], o[5], o[6], o[2], o[0], o[1], o[7], o[3] / u[0]])
 
+    costly_initial_state = True  # node marching: evaluated once before a single run's loop
+
     def initial_state(self, p):
         """The steady state at the nominal inputs (node marching, :mod:`.steady_state`)."""
         from .steady_state import steady_state
 
-        return steady_state(self, nominal_inputs(p), p)
+        return steady_state(self, None, p)
 
     def nominal_inputs(self, p=None):
         """The nominal inputs (6,) of ``p`` (default ``self.params``), in the order of :data:`INPUTS`."""

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import layout as lay
 from .balances import node_balances
-from .parameters import stage_constants
+from .parameters import nominal_inputs, stage_constants
 from .thermo import cp
 
 __all__ = ["steady_state", "march", "NEWTON_MAX_ITER", "NEWTON_TOL"]
@@ -97,12 +97,25 @@ def march(u, p, nodes: int):
 
 
 def steady_state(plant, u, p=None):
-    """The steady state vector of ``plant`` (a :class:`~.reactor.ReformerPlant`) at inputs ``u``.
+    """The steady state vector of ``plant`` (a :class:`~.reactor.ReformerPlant`) at inputs ``u`` (None: the
+    nominal inputs of ``p``).
 
     ``plant.f(0, x, u, p)`` vanishes at the result to rounding (max |f| ~ 1e-15 in SI units at the
-    ``garcia2012`` nominal point).
+    ``garcia2012`` nominal point). One compiled program (the march and the packing into the state layout): a
+    call outside a trace costs one dispatch (a single run evaluates it before its loop, :mod:`h2loop.sim`).
     """
     p = plant.params if p is None else p
-    p = jax.tree_util.tree_map(lambda v: jnp.asarray(v, dtype=float), p)
-    X, _, _ = march(jnp.asarray(u, dtype=float), p, plant.nodes)
-    return lay.pack(X, plant.layout)
+    p = jax.tree_util.tree_map(_f64, p)
+    return _packed(None if u is None else _f64(u), p, plant.nodes, plant.layout)
+
+
+@functools.partial(jax.jit, static_argnums=(2, 3))
+def _packed(u, p, nodes: int, layout: str):
+    X, _, _ = march(nominal_inputs(p) if u is None else u, p, nodes)
+    return lay.pack(X, layout)
+
+
+def _f64(v):
+    """``v`` as float64: numpy for concrete numbers (no dispatch; the same cache key as a JAX array), JAX for
+    tracers."""
+    return jnp.asarray(v, dtype=float) if isinstance(v, jax.core.Tracer) else np.asarray(v, dtype=float)

@@ -14,6 +14,13 @@ Jacobian, the solver keeps, as CVODE does:
 - the step size and, with the inputs held, the step past an interval's end (cubic Hermite dense output from
   ``x`` and ``f`` at both ends of the last step), as :class:`.ros3.ROS3` does.
 
+``W`` is by default the Jacobian by forward differences over the plant's coloured column blocks
+(:func:`~h2loop.sim.block_rosenbrock.difference_blocks`: one batched evaluation of ``f``, relative error about
+1e-8, which the W-method's order does not depend on); ``jacobian="exact"`` takes it by forward-mode AD instead
+(:func:`~h2loop.sim.block_rosenbrock.linearize`). The differences compile in about half the time: the
+reformer's open loop (``python -m benchmarks.bench_reformer``) 3.0 → 1.5 s wall, with the same steps and
+final states within 1e-10 relative.
+
 Step-size control: ``‖err‖ = rms(err / (atol + rtol max(|x|, |x_new|)))``, accept when ≤ 1, next
 ``h ← h · clip(0.9 ‖err‖^(−1/3), 0.2, 6)``. The stages run as one loop (one trace of ``f``): four evaluations of
 ``f`` per step (stages 2-4 and the end point, which is the next step's first stage and the dense output's end
@@ -29,8 +36,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ...core.errors import ParameterError
 from ...core.solver import AbstractSolver, SolverStatus
-from ..block_rosenbrock import _factor, _solve, block_pattern, linearize
+from ..block_rosenbrock import _factor, _solve, block_pattern, difference_blocks, linearize
 from .ros3 import _hermite
 from .tableau import ROS34PW2_TABLEAU
 
@@ -38,6 +46,7 @@ __all__ = ["ROS34PW2", "ROSWState"]
 
 TAB = ROS34PW2_TABLEAU
 UNROLL = 128  # block substitutions unrolled up to this many blocks (faster runs, longer compilation)
+JACOBIANS = ("differences", "exact")
 
 
 class ROSWState(NamedTuple):
@@ -77,6 +86,9 @@ class ROS34PW2(AbstractSolver):
         Most steps one Jacobian serves.
     jacobian_rejects : int
         Steps rejected in a row with an older Jacobian before it is recomputed (1: after every rejection).
+    jacobian : str
+        ``"differences"`` (forward differences, the default) or ``"exact"`` (forward-mode AD): how ``W`` is
+        computed (module note).
     """
 
     rtol: float = 1e-6
@@ -84,7 +96,12 @@ class ROS34PW2(AbstractSolver):
     max_steps: int = 4096
     jacobian_age: int = 50
     jacobian_rejects: int = 3
+    jacobian: str = "differences"
     name: ClassVar[str] = "ros34pw2"
+
+    def __check_init__(self):
+        if self.jacobian not in JACOBIANS:
+            raise ParameterError("jacobian", self.jacobian, " or ".join(f'"{j}"' for j in JACOBIANS))
 
     def init(self, plant, t0, x0, u, p):
         pat = block_pattern(plant, len(plant.states))
@@ -127,7 +144,7 @@ class ROS34PW2(AbstractSolver):
     def _step(self, f, pat, c: ROSWState, t1, past):
         """One trial step; ``past``: the step may run past ``t1``."""
         need = ~c.w_ok | (c.w_age >= self.jacobian_age)
-        W = jax.lax.cond(need, lambda: _lin(f, c.t, c.x, pat), lambda: c.W)
+        W = jax.lax.cond(need, lambda: self._lin(f, c.t, c.x, c.fx, pat), lambda: c.W)
         hp = jnp.where(past, c.h, jnp.minimum(c.h, t1 - c.t))
         reuse = ~need & (c.h_fac > 0) & (hp >= c.h_fac) & (hp <= 1.5 * c.h_fac)
         hs = jnp.where(reuse, c.h_fac, hp)
@@ -150,9 +167,12 @@ class ROS34PW2(AbstractSolver):
             n_jac=c.n_jac + need)
 
 
-def _lin(f, t, x, pat):
-    blocks, _, dfdt = linearize(f, t, x, pat)
-    return blocks, dfdt
+    def _lin(self, f, t, x, fx, pat):
+        """``W`` at ``(t, x)`` (``fx = f(t, x)``): ``(blocks, ∂f/∂t)``."""
+        if self.jacobian == "differences":
+            return difference_blocks(f, t, x, fx, pat, max(self.atol / max(self.rtol, 1e-300), 1e-12))
+        blocks, _, dfdt = linearize(f, t, x, pat)
+        return blocks, dfdt
 
 
 def _stages(f, pat, t, x, fx, h, fac, dfdt):
