@@ -18,11 +18,13 @@ from rich.text import Text
 
 __all__ = ["StudyProgress", "Estimates", "timings_file", "clock"]
 
-TYPICAL_S = {("hung2020", False): 60.0, ("maghfiroh2020", False): 60.0, ("garcia2012", False): 240.0,
-             ("hybrid_bicycle", False): 900.0, ("hung2020", True): 20.0, ("maghfiroh2020", True): 25.0,
-             ("garcia2012", True): 45.0, ("hybrid_bicycle", True): 45.0,
-             ("ethanol_bicycle", False): 3600.0, ("ethanol_bicycle", True): 40.0}
-"""Wall time of each study [s] on a busy 2-core machine with a warm compilation cache, used without history."""
+TYPICAL_S = {("hung2020", False): 30.0, ("maghfiroh2020", False): 20.0, ("garcia2012", False): 60.0,
+             ("hybrid_bicycle", False): 900.0, ("hung2020", True): 20.0, ("maghfiroh2020", True): 20.0,
+             ("garcia2012", True): 45.0, ("hybrid_bicycle", True): 25.0,
+             ("ethanol_bicycle", False): 3600.0, ("ethanol_bicycle", True): 23.0}
+"""Wall time of each study [s] on a 2-core machine, used without history: the modes ``h2loop demo`` runs (the three
+papers in full, the two systems quick) as measured there with two studies at a time and an empty compilation
+cache; the others typical. Their order decides which study a free worker takes next (the longest first)."""
 
 
 def timings_file() -> Path | None:
