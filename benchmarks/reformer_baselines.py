@@ -8,7 +8,8 @@ next tick. CVODE runs with each of its direct linear solvers that fit the Jacobi
 SuperLU_MT solver (``linsolver="sparse"``) and the banded one (``"band"``, the bandwidths of the AD pattern:
 97 below and 7 above the diagonal at N = 15), the Jacobian given as values in either case; on this plant the
 banded solver is the faster (open loop about 13x, the same steps and Jacobians), so it is CVODE's strongest
-setting. scipy BDF uses its sparse LU (``splu``).
+setting. scipy BDF uses its sparse LU (``splu``), with the exact sparse Jacobian (its strongest setting) and, in
+the open loop, also with its own finite differences over the AD sparsity pattern (``jac_sparsity``).
 """
 
 from __future__ import annotations
@@ -111,11 +112,15 @@ def cvode_open_loop(model, x0, u, t_out, rtol, atol, linsolver="sparse"):
     return sol.y
 
 
-def scipy_open_loop(model, x0, u, t_out, rtol, atol):
-    """scipy BDF over ``t_out`` (one call, output by its dense interpolant); returns the states."""
+def scipy_open_loop(model, x0, u, t_out, rtol, atol, jacobian="exact"):
+    """scipy BDF over ``t_out`` (one call, output by its dense interpolant); returns the states.
+
+    ``jacobian="exact"``: the exact sparse Jacobian from JAX (the strongest setting); ``"sparsity"``: scipy's own
+    finite differences grouped by the AD sparsity pattern (``jac_sparsity``, the setting the issue names)."""
     uu = jnp.asarray(u)
+    jac = {"jac": lambda t, z: model.jac_matrix(z, uu)} if jacobian == "exact" else {"jac_sparsity": model.sparsity}
     sol = solve_ivp(lambda t, z: model.f(z, uu), (t_out[0], t_out[-1]), x0, method="BDF", t_eval=t_out,
-                    rtol=rtol, atol=atol, jac=lambda t, z: model.jac_matrix(z, uu))
+                    rtol=rtol, atol=atol, **jac)
     if not sol.success:
         raise RuntimeError(f"scipy BDF failed: {sol.message}")
     return sol.y.T

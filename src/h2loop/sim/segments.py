@@ -41,10 +41,10 @@ def check_segment(segment, plan: Plan) -> int:
 
 
 @eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
-def _start(plant, controllers, signals, pp, cps, plan):
+def _start(plant, controllers, signals, pp, cps, plan, x0=None):
     with fastmath.vector_math(plan.batched):
         solver = _solver(plan, signals)
-        return _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows=False)
+        return _initial_carry(plant, controllers, signals, pp, cps, plan, solver, check_rows=False, x0=x0)
 
 
 @eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
@@ -66,10 +66,11 @@ def _segment(plant, controllers, signals, pp, cps, plan, carry, n0, n_end):
     return carry, rows, last
 
 
-def run_segments(plant, controllers, signals, pp, cps, plan: Plan, segment: int):
-    """``(rows, status, fail_tick)`` of the run ``plan`` in segments of ``segment`` ticks (as :func:`.engine.run`)."""
+def run_segments(plant, controllers, signals, pp, cps, plan: Plan, segment: int, x0=None):
+    """``(rows, status, fail_tick)`` of the run ``plan`` in segments of ``segment`` ticks (as :func:`.engine.run`;
+    ``x0``: the initial state when evaluated before, else the plant's in the first program)."""
     seg = dataclasses.replace(plan, n_ticks=segment)
-    carry = _start(plant, controllers, signals, pp, cps, seg)
+    carry = _start(plant, controllers, signals, pp, cps, seg, x0)
     n_end = jnp.asarray(plan.n_ticks)
     parts, last = [], None
     for n0 in range(0, plan.n_ticks, segment):

@@ -165,12 +165,14 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
     ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
     signals, ctrls = _strong(dict(scenario.signals)), _strong(ctrls)
     t0 = time.perf_counter()
+    x0 = _initial_state(plant, pp)
     if segment is None:
-        rows, status, fail = _run_single(_strong(plant), ctrls, signals, pp, cps, plan, _initial_state(plant, pp))
+        rows, status, fail = _run_single(_strong(plant), ctrls, signals, pp, cps, plan, x0)
         rows = np.asarray(rows)
         status, fail = int(status), int(fail)
     else:
-        rows, status, fail = run_segments(_strong(plant), ctrls, signals, pp, cps, plan, check_segment(segment, plan))
+        rows, status, fail = run_segments(_strong(plant), ctrls, signals, pp, cps, plan, check_segment(segment, plan),
+                                          x0)
     wall = time.perf_counter() - t0
     if status:
         when = f" at t = {fail * plan.tick:g} s" if fail >= 0 else ""
