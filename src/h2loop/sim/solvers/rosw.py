@@ -15,11 +15,11 @@ Jacobian, the solver keeps, as CVODE does:
   ``x`` and ``f`` at both ends of the last step), as :class:`.ros3.ROS3` does.
 
 ``W`` is by default the Jacobian by forward differences over the plant's coloured column blocks
-(:func:`~h2loop.sim.block_rosenbrock.difference_blocks`: one batched evaluation of ``f``, relative error about
-1e-8, which the W-method's order does not depend on); ``jacobian="exact"`` takes it by forward-mode AD instead
-(:func:`~h2loop.sim.block_rosenbrock.linearize`). The differences compile in about half the time: the
-reformer's open loop (``python -m benchmarks.bench_reformer``) 3.0 → 1.5 s wall, with the same steps and
-final states within 1e-10 relative.
+(:func:`~h2loop.sim.block_rosenbrock.difference_blocks`: one batched evaluation of ``f``, entries within about
+1e-7 relative, which the W-method's order does not depend on); ``jacobian="exact"`` takes it by forward-mode AD
+instead (:func:`~h2loop.sim.block_rosenbrock.linearize`). The differences compile faster: the reformer's open
+loop (first ``simulate`` less a later one, fresh processes) 3.7-4.1 → 2.8-3.2 s wall, with the same steps and
+final states within 2e-11 relative.
 
 Step-size control: ``‖err‖ = rms(err / (atol + rtol max(|x|, |x_new|)))``, accept when ≤ 1, next
 ``h ← h · clip(0.9 ‖err‖^(−1/3), 0.2, 6)``. The stages run as one loop (one trace of ``f``): four evaluations of
