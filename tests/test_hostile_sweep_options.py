@@ -115,3 +115,21 @@ def test_out_of_memory_is_one_line(tmp_path, capsys, monkeypatch):
     code = main(["run", str(ROOT / "scenarios" / "first_order_pi.toml"), "--out", str(out)])
     err = _one_line(capsys, code, "h2loop: error: out of memory (Out of memory allocating 480000000048 bytes.)")
     assert "lower chunk_size" in err and not out.exists()
+
+
+def test_a_large_chunk_that_logs_nothing_is_not_refused(tmp_path):
+    """Oracle: the count by hand. The bicycle's 30,000 s ride at 10 ms ticks logs 3e6 + 1 rows of 12 columns per
+    design, so 125 designs a chunk would hold 4.5e9 values (over :data:`h2loop.sweep.driver.MAX_CHUNK_VALUES`) on
+    the logged path; keeping only metrics that the loop reduces (:mod:`h2loop.sweep.reduced`) logs no rows and the
+    same chunk passes. Keeping a trajectory column takes the logged path and is refused."""
+    from h2loop.core.errors import ParameterError
+    from h2loop.sweep.driver import _check_keep
+
+    body = (f'scenario = "{ROOT / "scenarios" / "hung2020_flat.toml"}"\nchunk_size = 125\n'
+            '[set]\n"simulation.duration" = 30000.0\n[vary."plant.stack.cells"]\nvalues = [20.0, 30.0]\n')
+    p = tmp_path / "s.toml"
+    p.write_text(body + '[keep]\nmetrics = ["final distance [m]", "max speed [m/s]"]\n')
+    _check_keep(load_sweep(p), 10_000)
+    p.write_text(body + '[keep]\nmetrics = ["final distance [m]"]\ntrajectories = ["speed [m/s]"]\n')
+    with pytest.raises(ParameterError, match="chunk_size"):
+        _check_keep(load_sweep(p), 10_000)

@@ -96,13 +96,17 @@ def check_workers(workers):
 
 def _check_keep(spec, n_designs: int):
     """A chunk's logged trajectories fit in memory, and the kept trajectory columns exist (checked here when
-    the system derives no columns after the run)."""
+    the system derives no columns after the run). A sweep whose metrics are computed inside the loop
+    (:mod:`.reduced`) logs nothing: its chunks hold a few numbers per design, whatever their size."""
     from ..core.errors import UnknownNameError
     from ..run import prepare
     from ..sim.plan import make_plan
+    from .reduced import reduction_plan
 
     system, scenario = prepare(spec.base)
     plan = make_plan(system.plant, system.controllers, scenario)  # a run too long for one design: refused here
+    if reduction_plan(system, scenario, spec.keep) is not None:
+        return
     per_design = (plan.n_ticks // plan.log_every + 1) * len(plan.columns)
     if min(spec.chunk_size, n_designs) * per_design > MAX_CHUNK_VALUES:
         raise ParameterError("chunk_size", spec.chunk_size, f"at most {max(1, MAX_CHUNK_VALUES // per_design)} "
