@@ -49,3 +49,18 @@ def test_bad_jobs_is_refused(tmp_path, capsys):
     assert main(["demo", "--jobs", "0", "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert "--jobs" in err and "0" in err and not (tmp_path / "out").exists()
+
+
+def test_a_failing_study_stops_the_others_without_waiting_for_them(tmp_path):
+    """Oracle: the time a full garcia2012 takes (over 35 s in a worker). A study that fails at once (an unknown
+    name: KeyError in its worker) raises here within seconds, its running neighbour terminated, not waited for;
+    an interrupt takes the same path."""
+    import pytest
+
+    console = Console(file=open(tmp_path / "o.txt", "w"))
+    t0 = time.perf_counter()
+    with pytest.raises(KeyError):
+        run_parallel(["garcia2012", "no_such_study"], {"garcia2012": False, "no_such_study": True}, tmp_path, 2,
+                     Estimates(None), console)
+    assert time.perf_counter() - t0 < 15.0
+    assert not (tmp_path / "garcia2012" / "report.md").exists()

@@ -101,7 +101,8 @@ class ParallelProgress(LiveLine):
 
 def run_parallel(names, modes: dict, out: Path, jobs: int, estimates: Estimates, console) -> dict:
     """Run ``names`` (each in its mode) in ``jobs`` worker processes; ``{name: StudyResult}`` in the order of
-    ``names``. A failing study stops the rest and its error is raised here."""
+    ``names``. A failing study stops the rest and its error is raised here; so does an interrupt (Ctrl-C): the
+    studies still running are terminated, not waited for."""
     order = sorted(names, key=lambda n: -estimates.total(n, modes[n]))
     ctx = mp.get_context("spawn")  # a forked JAX process is not safe to use
     q = ctx.Queue()
@@ -120,10 +121,19 @@ def run_parallel(names, modes: dict, out: Path, jobs: int, estimates: Estimates,
                     wall = progress.finish(name)
                     console.print(f"[green]✓[/] {name} in {wall:.1f} s → {out / name}")
         except BaseException:
-            for fut in pending:
-                fut.cancel()
+            _stop(pool, pending)
             raise
     return {n: results[n] for n in names}
+
+
+def _stop(pool: ProcessPoolExecutor, pending) -> None:
+    """Cancel the queued studies and terminate the workers now: leaving the ``with`` block would otherwise wait
+    for the studies still running (after Ctrl-C a worker went on for a minute and wrote its study's folder)."""
+    for fut in pending:
+        fut.cancel()
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):  # no public way before Python 3.14
+        proc.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
 
 
 def _drain(q, progress: ParallelProgress) -> None:
