@@ -22,6 +22,9 @@ def enable_compilation_cache() -> str | None:
     except OSError:
         return None
     jax.config.update("jax_compilation_cache_dir", folder)
-    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
+    # programs that compile in under 0.05 s (eager operations, 5-15 ms) are cheaper to compile than to look up;
+    # a small run's loop (0.13-0.17 s) is not: from the cache it takes 0.015 s (with 0.2 s here it was compiled
+    # in every run: python benchmarks/bench_startup.py 1.25-1.31x wall against 1.05-1.14x)
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.05)
     jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
     return folder
