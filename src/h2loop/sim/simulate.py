@@ -61,6 +61,20 @@ def _strong(tree):
     return jax.tree_util.tree_map(_strong_leaf, tree)
 
 
+def _loop_arg(tree):
+    """A plant or controllers as the compiled loop takes them: weak arrays made strong, and the Python numbers
+    of their ``params`` (the loop reads the traced copies ``pp``/``cps``) as numpy scalars, which
+    ``equinox.filter_jit`` traces instead of keying its cache on them: a system built from another parameter
+    set reuses the trace (hung2020 traced its four batch loops again, about 1 s each, for the fitted set's
+    column). Other Python numbers (sample times, settings) stay static."""
+    def leaf(path, a):
+        if type(a) is float and any(getattr(k, "name", None) == "params" for k in path):
+            return np.float64(a)
+        return _strong_leaf(a)
+
+    return jax.tree_util.tree_map_with_path(leaf, tree)
+
+
 @eqx.filter_jit(compiler_options=ENGINE_COMPILER_OPTIONS)
 def _run_single(plant, controllers, signals, pp, cps, plan, x0=None):
     return run(plant, controllers, signals, pp, cps, plan, x0)
@@ -163,15 +177,15 @@ def simulate(plant, controller=None, scenario: Scenario | None = None, *, plant_
     if scenario is None:
         raise H2loopError("simulate() needs a scenario")
     ctrls, plan, pp, cps = _prepare(plant, controller, scenario, plant_params, controller_params)
-    signals, ctrls = _strong(dict(scenario.signals)), _strong(ctrls)
+    signals, ctrls = _strong(dict(scenario.signals)), _loop_arg(ctrls)
     t0 = time.perf_counter()
     x0 = _initial_state(plant, pp)
     if segment is None:
-        rows, status, fail = _run_single(_strong(plant), ctrls, signals, pp, cps, plan, x0)
+        rows, status, fail = _run_single(_loop_arg(plant), ctrls, signals, pp, cps, plan, x0)
         rows = np.asarray(rows)
         status, fail = int(status), int(fail)
     else:
-        rows, status, fail = run_segments(_strong(plant), ctrls, signals, pp, cps, plan, check_segment(segment, plan),
+        rows, status, fail = run_segments(_loop_arg(plant), ctrls, signals, pp, cps, plan, check_segment(segment, plan),
                                           x0)
     wall = time.perf_counter() - t0
     if status:
@@ -224,7 +238,7 @@ def batch(plant, controller=None, scenario: Scenario | None = None, *, plant_par
         raise H2loopError(f"batched parameters need one common leading axis; found lengths {sorted(sizes)}")
     t0 = time.perf_counter()
     plan = dataclasses.replace(plan, batched=True)
-    rows, status, fail = _run_batch(_strong(plant), _strong(ctrls), _strong(dict(scenario.signals)), pp, cps, plan,
+    rows, status, fail = _run_batch(_loop_arg(plant), _loop_arg(ctrls), _strong(dict(scenario.signals)), pp, cps, plan,
                                     axes)
     rows = np.asarray(rows)
     wall = time.perf_counter() - t0
