@@ -11,7 +11,8 @@ Workloads (issues 5 and 15):
   of the two here) and scipy ``solve_ivp(method="BDF")`` given the exact sparse Jacobian (its strongest
   setting) and given ``jac_sparsity`` (its finite differences over the AD pattern), each one call over the 1001
   output times; target h2loop (the first row) <= 1.0x CVODE and <= 0.2x scipy BDF + ``jac_sparsity``, compile
-  <= 2 s;
+  <= 2 s; a last h2loop row takes ROS34PW2 with the exact (AD) Jacobian (the compile time its default
+  differences save);
 - structure 1 (F_E -> F_H2, F_W -> F_CO) under the Table 3 PI gains with 1 s ticks, the Fig. 1 set-point
   scenario (+10 % CO at 50 s, +10 % H2 at 400 s): h2loop ``simulate`` (ROS34PW2, ROS3) against the same PI law
   in Python around scipy BDF (restarted every tick, first step carried) and CVODE (sparse and banded, one
@@ -24,7 +25,8 @@ round, ``--rounds`` rounds; the closed loop's sparse CVODE and scipy rows once, 
 its fastest call; ``wall_s`` is elapsed time, ``cpu_s`` the process's CPU time of the same call (steadier on a
 loaded machine; all of these run on one thread).
 
-Run: ``python -m benchmarks.bench_reformer [--horizon 1000] [--rounds 3] [--no-baselines] [--open-only]``.
+Run: ``python -m benchmarks.bench_reformer [--horizon 1000] [--rounds 3] [--no-baselines] [--open-only]
+[--jacobian-only differences|exact]``.
 """
 
 from __future__ import annotations
@@ -74,7 +76,10 @@ def _first(fn):
 
 
 OURS = (("h2loop ROS34PW2 (Jacobian kept)", ROS34PW2(RTOL, ATOL)), ("h2loop ROS3 (state carried)", ROS3(RTOL, ATOL)),
-        ("h2loop ROS3 (restarted)", ROS3(RTOL, ATOL, carry=False)))
+        ("h2loop ROS3 (restarted)", ROS3(RTOL, ATOL, carry=False)),
+        ("h2loop ROS34PW2 (exact Jacobian)", ROS34PW2(RTOL, ATOL, jacobian="exact")))
+"""h2loop's rows: the first is the default solver the targets are for; the closed loop takes the first two; the last
+is ROS34PW2 with its W by AD instead of differences (the compile time that the differences save)."""
 
 
 def _ratios(recs, first, ours, theirs, rel):
@@ -85,7 +90,7 @@ def _ratios(recs, first, ours, theirs, rel):
                            h2loop_cpu_ratio=h2["cpu_s"] / cpu, max_rel_diff=float(rel(out, ours))))
 
 
-def open_loop(plant, model, recs, with_baselines, rounds):
+def open_loop(plant, model, recs, with_baselines, rounds, ours_rows=OURS):
     p = plant.params
     u = np.asarray(plant.nominal_inputs(p)) * np.array([1.1, 1, 1, 1, 1, 1])
     sig = {v.name: float(u[i]) for i, v in enumerate(plant.inputs)}
@@ -97,7 +102,7 @@ def open_loop(plant, model, recs, with_baselines, rounds):
         tr = simulate(plant, None, Scenario(1000.0, sig, solver=solver, tick=1.0))
         return np.stack([tr[c] for c in cols], axis=1)
 
-    rows = [(label, lambda s=s: ours(s), rounds) for label, s in OURS]
+    rows = [(label, lambda s=s: ours(s), rounds) for label, s in ours_rows]
     firsts = {label: _first(fn) for label, fn, _ in rows}
     base = [("SUNDIALS CVODE (sparse)", lambda: cvode_open_loop(model, x0, u, t_out, RTOL, ATOL, "sparse"), rounds),
             ("SUNDIALS CVODE (band)", lambda: cvode_open_loop(model, x0, u, t_out, RTOL, ATOL, "band"), rounds),
@@ -105,7 +110,7 @@ def open_loop(plant, model, recs, with_baselines, rounds):
             ("scipy BDF (jac_sparsity)", lambda: scipy_open_loop(model, x0, u, t_out, RTOL, ATOL, "sparsity"), rounds)]
     best = _alternate(rows + (base if with_baselines else []), rounds)
     first = len(recs)
-    ref_x = best[OURS[0][0]][2]
+    ref_x = best[ours_rows[0][0]][2]
     for label, _, _ in rows:
         wall, cpu, xs = best[label]
         rel = float(np.max(np.abs(xs - ref_x) / (np.abs(ref_x) + ATOL / RTOL)))
@@ -139,7 +144,12 @@ def closed(system, model, horizon, recs, with_baselines, rounds):
                 lambda theirs, mine: np.max(np.abs(mine / theirs - 1)))
 
 
-def main(horizon: float = 1000.0, with_baselines: bool = True, rounds: int = 3, closed_loop_too: bool = True):
+def main(horizon: float = 1000.0, with_baselines: bool = True, rounds: int = 3, closed_loop_too: bool = True,
+         jacobian_only: str | None = None):
+    """``jacobian_only``: time only ROS34PW2 with that Jacobian on the open loop (no baselines, no closed loop), so
+    that two fresh processes compare the compile times of the two Jacobians without sharing JAX's caches."""
+    if jacobian_only is not None:
+        with_baselines, closed_loop_too = False, False
     system = ref.build(params.load("garcia2012"))
     plant = system.plant
     p = plant.params
@@ -151,7 +161,8 @@ def main(horizon: float = 1000.0, with_baselines: bool = True, rounds: int = 3, 
     recs.append(record("reformer steady state (N=15, 285 states)", "h2loop march (jit)", wall, first - wall,
                        cpu_s=cpu))
     model = JaxModel(plant) if with_baselines else None
-    open_loop(plant, model, recs, with_baselines, rounds)
+    only = ((f"h2loop ROS34PW2 ({jacobian_only} Jacobian)", ROS34PW2(RTOL, ATOL, jacobian=jacobian_only)),)
+    open_loop(plant, model, recs, with_baselines, rounds, OURS if jacobian_only is None else only)
     if closed_loop_too:
         closed(system, model, horizon, recs, with_baselines, rounds)
     print_table(recs)
@@ -168,9 +179,11 @@ def _args(argv=None):
     ap.add_argument("--rounds", type=int, default=3, help="alternated rounds per row (default 3)")
     ap.add_argument("--no-baselines", action="store_true", help="h2loop rows only")
     ap.add_argument("--open-only", action="store_true", help="skip the closed loop")
+    ap.add_argument("--jacobian-only", choices=("differences", "exact"),
+                    help="time only ROS34PW2 with this Jacobian on the open loop (compare two fresh processes)")
     return ap.parse_args(argv)
 
 
 if __name__ == "__main__":
     a = _args()
-    main(a.horizon, not a.no_baselines, a.rounds, not a.open_only)
+    main(a.horizon, not a.no_baselines, a.rounds, not a.open_only, a.jacobian_only)

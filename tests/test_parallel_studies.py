@@ -7,6 +7,7 @@ on recorded times.
 
 import time
 
+import pytest
 from rich.console import Console
 
 from h2loop.cli.main import main
@@ -55,8 +56,6 @@ def test_a_failing_study_stops_the_others_without_waiting_for_them(tmp_path):
     """Oracle: the time a full garcia2012 takes (over 35 s in a worker). A study that fails at once (an unknown
     name: KeyError in its worker) raises here within seconds, its running neighbour terminated, not waited for;
     an interrupt takes the same path."""
-    import pytest
-
     console = Console(file=open(tmp_path / "o.txt", "w"))
     t0 = time.perf_counter()
     with pytest.raises(KeyError):

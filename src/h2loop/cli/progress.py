@@ -18,10 +18,10 @@ from rich.text import Text
 
 __all__ = ["StudyProgress", "Estimates", "timings_file", "clock"]
 
-TYPICAL_S = {("hung2020", False): 30.0, ("maghfiroh2020", False): 20.0, ("garcia2012", False): 60.0,
-             ("hybrid_bicycle", False): 900.0, ("hung2020", True): 20.0, ("maghfiroh2020", True): 20.0,
-             ("garcia2012", True): 45.0, ("hybrid_bicycle", True): 25.0,
-             ("ethanol_bicycle", False): 3600.0, ("ethanol_bicycle", True): 23.0}
+TYPICAL_S = {("hung2020", False): 21.0, ("maghfiroh2020", False): 17.0, ("garcia2012", False): 62.0,
+             ("hybrid_bicycle", False): 900.0, ("hung2020", True): 20.0, ("maghfiroh2020", True): 25.0,
+             ("garcia2012", True): 45.0, ("hybrid_bicycle", True): 33.0,
+             ("ethanol_bicycle", False): 3600.0, ("ethanol_bicycle", True): 27.0}
 """Wall time of each study [s] on a 2-core machine, used without history: the modes ``h2loop demo`` runs (the three
 papers in full, the two systems quick) as measured there with two studies at a time and an empty compilation
 cache; the others typical. Their order decides which study a free worker takes next (the longest first)."""

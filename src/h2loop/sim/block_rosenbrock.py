@@ -123,8 +123,9 @@ def difference_blocks(f, t, x, fx, pat: BlockPattern, scale):
     ``scale`` > 0 is the magnitude below which a state counts as zero (a solver passes ``atol / rtol``). On the
     reformer the blocks lie within about 1e-7 of their largest AD entry (sub-diagonal blocks 3e-6): enough for
     a W-method, whose order holds with any matrix in place of the Jacobian. Against :func:`linearize` it traces
-    ``f`` once, not its JVP, and compiles faster (the reformer's open loop: 3.7-4.1 → 2.8-3.2 s wall, the same
-    164 steps, final states within 2e-11 relative)."""
+    ``f`` once, not its JVP, and compiles faster (the reformer's open loop in a fresh process, ``python -m
+    benchmarks.bench_reformer --jacobian-only exact|differences``: 2.97-3.33 → 2.46-2.55 s wall; the same 164
+    steps, final states within 2e-11 relative)."""
     root = jnp.sqrt(jnp.finfo(x.dtype).eps)
     d = (x + root * jnp.maximum(jnp.abs(x), scale)) - x
     dt = root * jnp.maximum(jnp.abs(t), 1.0)

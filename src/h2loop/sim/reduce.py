@@ -15,7 +15,7 @@ from ..core.errors import H2loopError, ParameterError
 from ..core.scenario import Scenario
 from .engine import STATUS_MESSAGES, run_reduced
 from .reductions import make_reductions, plant_output_labels, window_bounds
-from .simulate import _prepare
+from .simulate import _loop_arg, _prepare, _strong
 
 __all__ = ["batch_reduce", "Reduced"]
 
@@ -94,7 +94,8 @@ def batch_reduce(plant, controller=None, scenario: Scenario | None = None, reduc
     plan = dataclasses.replace(plan, batched=True, reductions=red)
     axes = (0 if plant_params is not None else None, 0 if controller_params is not None else None)
     t0 = time.perf_counter()
-    vals, status, fail = _run(plant, ctrls, dict(scenario.signals), pp, cps, plan, axes)
+    vals, status, fail = _run(_loop_arg(plant), _loop_arg(ctrls), _strong(dict(scenario.signals)), pp, cps, plan,
+                              axes)
     vals, status, fail = np.asarray(vals), np.asarray(status), np.asarray(fail)
     wall = time.perf_counter() - t0
     vals = np.where(status[:, None] == 0, vals, np.nan)

@@ -45,7 +45,8 @@ def run_local(spec, out_dir, chunks, workers=None):
         pending = collections.deque(pool.submit(run_chunk, spec, c, ref) for c in itertools.islice(todo, WINDOW * n))
         while pending:
             rows = pending.popleft().result()
-            for c in itertools.islice(todo, 1):
-                pending.append(pool.submit(run_chunk, spec, c, ref))
+            nxt = next(todo, None)
+            if nxt is not None:
+                pending.append(pool.submit(run_chunk, spec, nxt, ref))
             write_part(out_dir, rows, tag)
             yield [r["status"] for r in rows]

@@ -18,8 +18,8 @@ Jacobian, the solver keeps, as CVODE does:
 (:func:`~h2loop.sim.block_rosenbrock.difference_blocks`: one batched evaluation of ``f``, entries within about
 1e-7 relative, which the W-method's order does not depend on); ``jacobian="exact"`` takes it by forward-mode AD
 instead (:func:`~h2loop.sim.block_rosenbrock.linearize`). The differences compile faster: the reformer's open
-loop (first ``simulate`` less a later one, fresh processes) 3.7-4.1 → 2.8-3.2 s wall, with the same steps and
-final states within 2e-11 relative.
+loop in a fresh process (``python -m benchmarks.bench_reformer --jacobian-only exact|differences``, three of
+each alternated) 2.97-3.33 → 2.46-2.55 s wall, with the same steps and final states within 2e-11 relative.
 
 Step-size control: ``‖err‖ = rms(err / (atol + rtol max(|x|, |x_new|)))``, accept when ≤ 1, next
 ``h ← h · clip(0.9 ‖err‖^(−1/3), 0.2, 6)``. The stages run as one loop (one trace of ``f``): four evaluations of
